@@ -117,3 +117,41 @@ def test_tabu_costs_match_twin():
         c3, side3 = K.tabu_three(gd.indptr, gd.indices, gd.optr, gd.oidx, start, t, 300, 1, 4)
         assert c3 == excess(gd, side3, t) and (side3 == 1).any() and (side3 == 2).any()
         assert c3 <= excess(gd, start, t)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    colored_graphs(min_nodes=2, max_nodes=12),
+    st.integers(0, 4),
+    st.integers(0, 2**31 - 1),
+)
+def test_anneal_reports_true_excess(G, t, seed):
+    """The annealer's best state has the excess it reports, keeps both sides non-empty,
+    and an excess of 0 is a pair breaking classic r = t + 1."""
+    gd = _gd(G)
+    start = np.random.default_rng(seed).integers(0, 3, gd.n).astype(np.int64)
+    start[0], start[-1] = 1, 2
+    c, side = K.anneal_three(
+        gd.indptr, gd.indices, gd.optr, gd.oidx, start, t, 2000, seed % 1000, 0.6, 0.2, seed % 3
+    )
+    A, B = side == 1, side == 2
+    assert c == excess(gd, side, t) and A.any() and B.any()
+    assert c <= excess(gd, start, t)
+    if c == 0:
+        assert pair_violates_idx(gd, (A, B), Notion.CLASSIC_R, t + 1, 1)
+
+
+def test_anneal_finds_planted_pair():
+    """Two 6-regular halves joined by a perfect matching: every node has one neighbour
+    across, so the halves break r = 2; from random labels the annealer finds such a pair."""
+    H1 = nx.random_regular_graph(6, 30, seed=3)
+    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
+    G = nx.union(H1, H2)
+    G.add_edges_from((v, v + 30) for v in range(30))
+    gd = _gd(G)
+    start = np.random.default_rng(5).integers(1, 3, gd.n).astype(np.int64)
+    c, side = K.anneal_three(
+        gd.indptr, gd.indices, gd.optr, gd.oidx, start, 1, 400_000, 7, 0.6, 0.2, 15
+    )
+    assert c == 0
+    assert pair_violates_idx(gd, (side == 1, side == 2), Notion.CLASSIC_R, 2, 1)

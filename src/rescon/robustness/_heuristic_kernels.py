@@ -339,3 +339,76 @@ def tabu_three(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
             if best == 0:
                 break
     return best, bestside
+
+
+@nb.njit(cache=True)
+def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, min_side):
+    """Simulated annealing over (S1, S2, neither) labels for a classic violating pair.
+
+    Minimises ``sum_{v in S1 ∪ S2} max(0, d(v, own side) - t) + idle * |neither|`` with
+    single-node relabellings, the temperature falling linearly from ``temp`` to 0.05.
+    Unlike the tabu searches, one move costs O(deg) instead of a scan of all n nodes, so
+    millions of moves fit in a second; on random 10-regular graphs (n = 200) it finds
+    pairs breaking r = 5 that neither tabu search finds in a minute. The small ``idle``
+    price keeps the sides from emptying, and no move shrinks a side below ``min_side``
+    nodes (otherwise a lone node, excess deg - t, is a deep trap when t is small; small
+    sets are the peeling's job). Returns ``(best excess, labels)``, best ``1 << 60`` when
+    no state had both sides non-empty; excess 0 is a pair breaking r = t + 1.
+    O(iters * deg).
+    """
+    np.random.seed(seed)
+    n = side.shape[0]
+    cur = side.copy()
+    deg = np.zeros(n, np.int64)
+    cin = np.zeros((3, n), np.int64)
+    size = np.zeros(3, np.int64)
+    for v in range(n):
+        deg[v] = indptr[v + 1] - indptr[v]
+        size[cur[v]] += 1
+        for j in range(indptr[v], indptr[v + 1]):
+            cin[cur[indices[j]], v] += 1
+    exc = 0
+    for v in range(n):
+        if cur[v] != 0:
+            exc += max(0, deg[v] - cin[cur[v], v] - t)
+    best = exc if size[1] > 0 and size[2] > 0 else 1 << 60
+    bestside = cur.copy()
+    for it in range(iters):
+        T = temp * (1.0 - it / iters) + 0.05
+        v = np.random.randint(n)
+        a = cur[v]
+        b = (a + 1 + np.random.randint(2)) % 3
+        if a != 0 and size[a] <= max(1, min_side):
+            continue
+        du = 0
+        if a != 0:
+            du -= max(0, deg[v] - cin[a, v] - t)
+        if b != 0:
+            du += max(0, deg[v] - cin[b, v] - t)
+        for j in range(optr[v], optr[v + 1]):
+            w = oidx[j]
+            zw = cur[w]
+            if zw == 0:
+                continue
+            ew = deg[w] - cin[zw, w] - t
+            if zw == a and ew >= 0:
+                du += 1
+            elif zw == b and ew > 0:
+                du -= 1
+        dl = du + idle * ((b == 0) - (a == 0))
+        if dl > 0 and np.random.random() >= np.exp(-dl / T):
+            continue
+        for j in range(optr[v], optr[v + 1]):
+            w = oidx[j]
+            cin[a, w] -= 1
+            cin[b, w] += 1
+        cur[v] = b
+        size[a] -= 1
+        size[b] += 1
+        exc += du
+        if exc < best and size[1] > 0 and size[2] > 0:
+            best = exc
+            bestside[:] = cur
+            if best == 0:
+                break
+    return best, bestside

@@ -106,6 +106,20 @@ def _solve(
     return cp, solver, status, v
 
 
+def _budget(gd: ipc.GraphData, time_limit: float | None) -> float:
+    """Seconds for the pair search once a quick proof failed: the heuristic's own budget,
+    or up to a quarter of a generous time limit (at most 0.15 s per node, so small graphs
+    go back to CP-SAT soon). On a random 10-regular graph with n = 200 the pair breaking
+    r = 5 took the annealer 10-40 s, where the proof of the next step is out of reach
+    anyway."""
+    from rescon.robustness import heuristic
+
+    base = heuristic.budget_for(gd)
+    if time_limit is None:
+        return base
+    return max(base, min(0.25 * time_limit, 0.15 * gd.n))
+
+
 def decide(
     gd: ipc.GraphData,
     notion: Notion,
@@ -185,7 +199,7 @@ def report(
         return decide(gd, notion, r, s, tl, hint, progress=False)
 
     def more(known):
-        return heuristic.intensify_classic_r(gd, known, budget=heuristic.budget_for(gd))
+        return heuristic.intensify_classic_r(gd, known, budget=_budget(gd, time_limit))
 
     def mono(tl):
         return decide(gd, Notion.MONO, 1, 1, tl, None)
@@ -222,7 +236,7 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     def more(known):
         extra = heuristic.candidate_pairs(gd, effort=2, budget=0.0)
         return extra + heuristic.intensify_classic_r(
-            gd, known + extra, budget=heuristic.budget_for(gd)
+            gd, known + extra, budget=_budget(gd, time_limit)
         )
 
     return ipc.single_figure(

@@ -17,7 +17,8 @@ proves an upper bound, re-checkable by hand; no pair found proves nothing. The s
    monochromatic X) against the rest of the graph.
 4. **Intensification** for classic max r (:func:`intensify_classic_r`): time-boxed
    restarts of two tabu searches (two-sided partitions; three-sided labels with breakout
-   weights) aimed one below the best bound, from the spectral bisection.
+   weights) and of simulated annealing over three-sided labels, aimed one below the best
+   bound, from the spectral bisection and from random labels.
 
 The pairs also seed the CP-SAT backend (hints and starting bounds). ``report`` returns
 figures with ``proven=False`` unless a cheap exact lower bound meets the upper bound
@@ -209,7 +210,8 @@ def intensify_classic_r(
     With the best pair breaking r = b + 1 (max d = b), look for a partition whose two sides
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     tabu search from the spectral bisection and from perturbed best partitions, for at most
-    ``budget`` seconds. Each success lowers b and continues. Returns the new pairs.
+    ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves take
+    about 0.75 s at n = 200). Each success lowers b and continues. Returns the new pairs.
     """
     k = _k()
     n = gd.n
@@ -234,8 +236,27 @@ def intensify_classic_r(
             flip = (rng.random(n) < 0.05) & (start > 0)
             start[flip] = 3 - start[flip]
         rep += 1
-        # alternate the two searches: neither finds every pair first
-        if rep % 2:
+        # rotate the three searches (none finds every pair first), the annealer every
+        # other restart: its moves are cheap and on random 10-regular graphs (n = 200) it
+        # alone found pairs; after its first run it starts from random labels, where
+        # its successes came from
+        if rep % 2 == 1:
+            if rep > 1:
+                start = rng.integers(1, 3, size=n).astype(np.int64)
+            _, side = k.anneal_three(
+                gd.indptr,
+                gd.indices,
+                gd.optr,
+                gd.oidx,
+                start,
+                t,
+                min(50_000 * n, 20_000_000),
+                seed + rep,
+                (0.6, 1.0)[(rep // 2) % 2],
+                0.2,
+                n // 5,
+            )
+        elif rep % 4 == 2:
             _, side = k.tabu_three(
                 gd.indptr,
                 gd.indices,
