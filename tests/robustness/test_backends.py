@@ -344,6 +344,24 @@ def test_rotation_invariance_detection():
     G = nx.circulant_graph(12, [1, 2])
     nx.set_node_attributes(G, {v: v % 2 for v in G}, "color")
     assert not rot(G)
+    # the classic notions ignore colors: for them the rotation still is a symmetry
+    assert is_rotation_invariant(GraphData.of(as_network(G)), colored=False)
+
+
+@pytest.mark.parametrize("n, offsets, seed", [(11, [1, 3], 0), (12, [1, 2], 1), (13, [1, 5], 2)])
+def test_colored_circulants_match_exact(n, offsets, seed):
+    """A circulant with random colors: the classic models fix node 0 in S1 (the rotation
+    preserves the graph), the colored ones must not (it does not preserve the colors);
+    every figure still equals the exact engine's."""
+    import numpy as np
+
+    G = nx.circulant_graph(n, offsets)
+    rng = np.random.default_rng(seed)
+    nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
+    net = as_network(G)
+    ex = exact.report(net)
+    _assert_report_matches(G, cpsat.report(net), ex)
+    _assert_report_matches(G, milp.report(net), ex)
 
 
 def test_rotated_hint_still_violates_and_fits_the_symmetry_row():

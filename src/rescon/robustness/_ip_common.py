@@ -423,7 +423,7 @@ def violation_model(
             for S, w in ((x, ws[0]), (y, ws[1])):
                 for v in range(n):
                     m.add([(S[v], 1), (w[v], -1), (z[int(gd.colors[v])], -1)], hi=0)
-    if symmetry and n >= 2 and is_rotation_invariant(gd):
+    if symmetry and n >= 2 and is_rotation_invariant(gd, colored=notion.colored):
         # the rotation v -> v + 1 (mod n) is a color-preserving automorphism and acts
         # transitively, so some node of a violating pair can be moved to node 0; every row
         # above is defined by the graph alone, hence kept by the rotation; the S1/S2 swap
@@ -445,13 +445,16 @@ def violation_model(
     return m
 
 
-def is_rotation_invariant(gd: GraphData) -> bool:
+def is_rotation_invariant(gd: GraphData, *, colored: bool = True) -> bool:
     """True when v -> v + 1 (mod n), in internal indices, is an automorphism of the network
-    and all nodes share one color (e.g. an uncolored k-circulant graph listed in ring
-    order). O(m log m)."""
+    (e.g. a k-circulant graph listed in ring order) and, if ``colored``, all nodes share
+    one color; the classic notions ignore colors, so for them any coloring will do.
+    O(m log m)."""
     n = gd.n
+    if n < 3 or not (gd.deg == gd.deg[0]).all():
+        return False
     # a transitive color-preserving map needs a single color
-    if n < 3 or not (gd.colors == gd.colors[0]).all() or not (gd.deg == gd.deg[0]).all():
+    if colored and not (gd.colors == gd.colors[0]).all():
         return False
     owner = np.repeat(np.arange(n, dtype=np.int64), gd.deg)
     edges = np.sort(owner * n + gd.indices)
@@ -466,11 +469,11 @@ def decode(gd: GraphData, m: LinModel, values: Sequence[float]) -> Pair:
     return A, B
 
 
-def swapped_hint(gd: GraphData, pair: Pair) -> Pair:
+def swapped_hint(gd: GraphData, pair: Pair, *, colored: bool = True) -> Pair:
     """Order a pair so that it satisfies the symmetry breaking (smallest node in S1); on a
     rotation-invariant network, first rotate it so that node 0 is in the pair."""
     A, B = pair
-    if is_rotation_invariant(gd):
+    if is_rotation_invariant(gd, colored=colored):
         nz = np.flatnonzero(A | B)
         if len(nz):
             A, B = np.roll(A, -int(nz[0])), np.roll(B, -int(nz[0]))

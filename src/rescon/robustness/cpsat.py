@@ -87,7 +87,7 @@ def _solve(
     cp = _cp()
     model, v = _to_cpsat(m)
     if hint is not None:
-        A, B = ipc.swapped_hint(gd, hint)
+        A, B = ipc.swapped_hint(gd, hint, colored=notion is None or notion.colored)
         for i in range(gd.n):
             model.AddHint(v[m.x[i]], bool(A[i]))
             model.AddHint(v[m.y[i]], bool(B[i]))
@@ -226,7 +226,12 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     # cheap pairs first (peeled cuts, no tabu): when their bound is tight, a quick proof
     # ends the search; the tabu searches only run when that quick proof fails
     effort = 0 if name == "classic_r" else 2
-    pairs = heuristic.candidate_pairs(gd, effort=effort, budget=0.0) if net.n >= 2 else []
+    classic = name == "classic_r"
+    pairs = (
+        heuristic.candidate_pairs(gd, effort=effort, budget=0.0, classic_only=classic)
+        if net.n >= 2
+        else []
+    )
     if name.endswith("_F"):
         pairs = pairs + heuristic.rs_pairs(gd, pairs, name == "colored_F")
 
@@ -234,7 +239,7 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
         return decide(gd, notion, r, s, tl, hint)
 
     def more(known):
-        extra = heuristic.candidate_pairs(gd, effort=2, budget=0.0)
+        extra = heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic)
         return extra + heuristic.intensify_classic_r(
             gd, known + extra, budget=_budget(gd, time_limit)
         )

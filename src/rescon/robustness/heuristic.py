@@ -152,9 +152,15 @@ def budget_for(gd: GraphData) -> float:
 
 
 def candidate_pairs(
-    gd: GraphData, *, effort: int = 2, seed: int = 0, budget: float | None = None
+    gd: GraphData,
+    *,
+    effort: int = 2,
+    seed: int = 0,
+    budget: float | None = None,
+    classic_only: bool = False,
 ) -> list[Pair]:
-    """Pairs (S1, S2) from peeling many partitions, for every r-type notion and r.
+    """Pairs (S1, S2) from peeling many partitions, for every r-type notion and r (only
+    classic r with ``classic_only``).
 
     For each partition and notion, a binary search over r finds the smallest r at which
     both peeled sides are non-empty (peeled sets grow with r). O(P (m + nC) log n) for P
@@ -175,7 +181,8 @@ def candidate_pairs(
                 out.append((A, B))
 
     nc = max(1, gd.n_colors)
-    codes = [0] if gd.n_colors == 1 else [0, 1, 3]
+    colored = gd.n_colors > 1 and not classic_only
+    codes = [0, 1, 3] if colored else [0]
     for side in _partitions(gd, effort=effort, seed=seed):
         keep(side)
         for code in codes:
@@ -190,7 +197,7 @@ def candidate_pairs(
                     lo = mid + 1
             if best is not None:
                 keep(best)
-        if gd.n_colors > 1:
+        if colored:
             ps = k.peel(gd.indptr, gd.indices, gd.optr, gd.oidx, gd.colors, nc, side, 2, 1)
             if (ps == 1).any() and (ps == 2).any():
                 keep(ps)
