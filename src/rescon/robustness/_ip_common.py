@@ -683,7 +683,8 @@ def search_figure(
         else:
             p = max(lo + 1, hi - (1 << streak) + 1)
         r, s = params(p)
-        t_call = clock.left() if ascending else clock.share(steps_left)
+        # one step left (p = lo + 1 = hi): nothing else will need the time
+        t_call = clock.left() if ascending or hi - lo == 1 else clock.share(steps_left)
         if probing and probe is not None:
             t_call = probe if t_call is None else min(probe, t_call)
         t1 = time.perf_counter()
