@@ -439,3 +439,27 @@ def test_fiedler_size_bound_on_the_complete_graph():
     assert not fiedler_refutes(gd, Notion.CLASSIC_R, 6, 1)
     dg = GraphData.of(as_network(nx.complete_graph(10, create_using=nx.DiGraph)))
     assert fiedler_size_bound(dg, 1) == 0
+
+
+def test_intensify_first_stops_at_the_first_better_pair():
+    """With ``first=True`` the classic-r pair search returns one pair as soon as it beats
+    the starting bound (here the weak pair ({v}, V - {v}), bound 7), and that pair really
+    breaks r = its bound + 1. Graph: two 6-regular halves joined by a perfect matching."""
+    import numpy as np
+
+    from rescon.robustness._ip_common import GraphData, first_failure, pair_violates_idx
+
+    H1 = nx.random_regular_graph(6, 30, seed=3)
+    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
+    G = nx.union(H1, H2)
+    G.add_edges_from((v, v + 30) for v in range(30))
+    gd = GraphData.of(as_network(G))
+    A = np.zeros(60, dtype=bool)
+    A[0] = True
+    weak = (A, ~A)
+    assert first_failure(gd, weak, "classic_r") - 1 == 7
+    found = heuristic.intensify_classic_r(gd, [weak], budget=30.0, first=True)
+    assert len(found) == 1
+    b = first_failure(gd, found[0], "classic_r") - 1
+    assert b < 7
+    assert pair_violates_idx(gd, found[0], Notion.CLASSIC_R, b + 1, 1)

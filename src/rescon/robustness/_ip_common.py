@@ -633,8 +633,8 @@ def search_figure(
     ``top`` holding means *unbounded* (SPEC §2: r = n with coloring, F = n for (F+1, F+1)).
     The pool supplies the starting upper bound; each decision either proves a lower bound
     or yields a pair with a smaller first failure. With ``probe`` and ``intensify``, the
-    first decisions get only ``probe`` seconds; the first one left open triggers the
-    (costlier) heuristic ``intensify()`` for better pairs. When a proof at the top fails,
+    first decisions get only ``probe`` seconds; one left open triggers the (costlier)
+    heuristic ``intensify()`` for better pairs, and probing goes on while it finds some. When a proof at the top fails,
     the remaining time goes to proofs from below, so the lower bound still rises. Returns the figure (bounds when the
     time runs out or ``decide`` is ``None``) and the pair behind its upper bound.
     """
@@ -702,15 +702,17 @@ def search_figure(
                 raise SolverError(f"internal error: {figure} pair does not fail at {p}")
             hi, hp = f - 1, pair
         elif probing:
-            # a quick proof failed: spend the heuristic budget, then decide for real
-            probing = False
+            # a quick proof failed: spend the heuristic budget; when it lowers the bound,
+            # probe again (the new bound is often provable at once), else decide for real
             t1 = time.perf_counter()
             assert intensify is not None
+            hi_before = hi
             for q in intensify():
                 pool.add(q)
                 f = ffail(q)
                 if f - 1 < hi:
                     hi, hp = f - 1, q
+            probing = hi < hi_before
             say(
                 progress,
                 method,

@@ -199,7 +199,7 @@ def report(
         return decide(gd, notion, r, s, tl, hint, progress=False)
 
     def more(known):
-        return heuristic.intensify_classic_r(gd, known, budget=_budget(gd, time_limit))
+        return heuristic.intensify_classic_r(gd, known, budget=_budget(gd, time_limit), first=True)
 
     def mono(tl):
         return decide(gd, Notion.MONO, 1, 1, tl, None)
@@ -238,10 +238,13 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl, hint)
 
+    tabu: list = []  # the tabu-refined pairs, computed at the first call only
+
     def more(known):
-        extra = heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic)
-        return extra + heuristic.intensify_classic_r(
-            gd, known + extra, budget=_budget(gd, time_limit)
+        if not tabu:
+            tabu.append(heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic))
+        return tabu[0] + heuristic.intensify_classic_r(
+            gd, known + tabu[0], budget=_budget(gd, time_limit), first=True
         )
 
     return ipc.single_figure(

@@ -210,7 +210,12 @@ def candidate_pairs(
 
 
 def intensify_classic_r(
-    gd: GraphData, pairs: list[Pair], *, budget: float = 3.0, seed: int = 0
+    gd: GraphData,
+    pairs: list[Pair],
+    *,
+    budget: float = 3.0,
+    seed: int = 0,
+    first: bool = False,
 ) -> list[Pair]:
     """Tabu restarts aimed one below the best classic max-r bound of ``pairs``.
 
@@ -218,7 +223,8 @@ def intensify_classic_r(
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     tabu search from the spectral bisection and from perturbed best partitions, for at most
     ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves take
-    about 0.75 s at n = 200). Each success lowers b and continues. Returns the new pairs.
+    about 0.75 s at n = 200). Each success lowers b and continues, or with ``first`` ends
+    the search (a caller with a prover tries the new bound first). Returns the new pairs.
     """
     k = _k()
     n = gd.n
@@ -234,22 +240,22 @@ def intensify_classic_r(
     starts = [base]
     rep = 0
     # restarts: the spectral bisection (several seeds and tenures), then perturbations of
-    # the states the search ended in
+    # the states the search ended in. The two tabu searches alternate (neither finds every
+    # pair first); after 2 s (or a quarter of the budget) the annealer takes every other
+    # turn: the tabu searches found the pairs of random 8-regular graphs (n = 80) within
+    # about a second, the annealer alone those of random 10-regular graphs (n = 200),
+    # where its successes came from random labels
     nc = max(1, gd.n_colors)
+    anneal_from = time.perf_counter() + min(0.25 * budget, 2.0)
+    arep = 0
     while best_b >= 1 and time.perf_counter() < t_end:
         t = best_b - 1
-        start = starts[rep % len(starts)].copy()
-        if rep >= 6:
-            flip = (rng.random(n) < 0.05) & (start > 0)
-            start[flip] = 3 - start[flip]
-        rep += 1
-        # rotate the three searches (none finds every pair first), the annealer every
-        # other restart: its moves are cheap and on random 10-regular graphs (n = 200) it
-        # alone found pairs; after its first run it starts from random labels, where
-        # its successes came from
-        if rep % 2 == 1:
-            if rep > 1:
-                start = rng.integers(1, 3, size=n).astype(np.int64)
+        annealing = time.perf_counter() >= anneal_from and (rep + arep) % 2 == 1
+        if annealing:
+            arep += 1
+            start = rng.integers(1, 3, size=n).astype(np.int64)
+            if arep == 1:
+                start = starts[0].copy()
             _, side = k.anneal_three(
                 gd.indptr,
                 gd.indices,
@@ -258,44 +264,52 @@ def intensify_classic_r(
                 start,
                 t,
                 min(50_000 * n, 20_000_000),
-                seed + rep,
-                (0.6, 1.0)[(rep // 2) % 2],
+                seed + arep,
+                (0.6, 1.0)[arep % 2],
                 0.2,
                 n // 5,
             )
-        elif rep % 4 == 2:
-            _, side = k.tabu_three(
-                gd.indptr,
-                gd.indices,
-                gd.optr,
-                gd.oidx,
-                start,
-                t,
-                20000,
-                seed + rep,
-                (4, 7, 12)[rep % 3],
-            )
         else:
-            start = np.where(start == 0, base, start)
-            _, side = k.tabu_partition(
-                gd.indptr,
-                gd.indices,
-                gd.optr,
-                gd.oidx,
-                start,
-                t,
-                20000,
-                seed + rep,
-                max(3, n // 15),
-            )
+            start = starts[rep % len(starts)].copy()
+            if rep >= 6:
+                flip = (rng.random(n) < 0.05) & (start > 0)
+                start[flip] = 3 - start[flip]
+            rep += 1
+            if rep % 2:
+                _, side = k.tabu_three(
+                    gd.indptr,
+                    gd.indices,
+                    gd.optr,
+                    gd.oidx,
+                    start,
+                    t,
+                    20000,
+                    seed + rep,
+                    (4, 7, 12)[rep % 3],
+                )
+            else:
+                start = np.where(start == 0, base, start)
+                _, side = k.tabu_partition(
+                    gd.indptr,
+                    gd.indices,
+                    gd.optr,
+                    gd.oidx,
+                    start,
+                    t,
+                    20000,
+                    seed + rep,
+                    max(3, n // 15),
+                )
         ps = k.peel(gd.indptr, gd.indices, gd.optr, gd.oidx, gd.colors, nc, side, 0, t + 1)
         if (ps == 1).any() and (ps == 2).any():
             pair = _pair(ps)
             found.append(pair)
+            if first:
+                break
             best_b = first_failure(gd, pair, "classic_r") - 1
             starts = [side]
             rep = 0
-        elif rep >= 6 and len(starts) < 4:
+        elif not annealing and rep >= 6 and len(starts) < 4:
             starts.append(np.where(side == 0, base, side))
     return found
 
