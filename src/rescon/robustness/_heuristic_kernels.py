@@ -349,10 +349,11 @@ def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, 
     single-node relabellings, the temperature falling linearly from ``temp`` to 0.05.
     Unlike the tabu searches, one move costs O(deg) instead of a scan of all n nodes, so
     millions of moves fit in a second; on random 10-regular graphs (n = 200) it finds
-    pairs breaking r = 5 that neither tabu search finds in a minute. The small ``idle``
-    price keeps the sides from emptying, and no move shrinks a side below ``min_side``
-    nodes (otherwise a lone node, excess deg - t, is a deep trap when t is small; small
-    sets are the peeling's job). Returns ``(best excess, labels)``, best ``1 << 60`` when
+    pairs breaking r = 5 that neither tabu search finds in a minute (about one run of
+    10^7 moves in 12 there, with ``temp`` 0.6-0.8 and ``idle`` 0.02-0.05; a larger
+    ``idle`` did worse). The small ``idle`` price keeps the sides from emptying, and no
+    move shrinks a side below ``min_side`` nodes (otherwise a lone node, excess deg - t,
+    is a deep trap when t is small; small sets are the peeling's job). Returns ``(best excess, labels)``, best ``1 << 60`` when
     no state had both sides non-empty; excess 0 is a pair breaking r = t + 1.
     O(iters * deg).
     """

@@ -265,8 +265,8 @@ def intensify_classic_r(
                 t,
                 min(50_000 * n, 20_000_000),
                 seed + arep,
-                (0.6, 1.0)[arep % 2],
-                0.2,
+                (0.6, 0.8)[arep % 2],
+                0.05,
                 n // 5,
             )
         else:
