@@ -463,3 +463,35 @@ def test_intensify_first_stops_at_the_first_better_pair():
     b = first_failure(gd, found[0], "classic_r") - 1
     assert b < 7
     assert pair_violates_idx(gd, found[0], Notion.CLASSIC_R, b + 1, 1)
+
+
+@settings(max_examples=80, **SETTINGS)
+@given(
+    colored_graphs(min_nodes=2, max_nodes=10),
+    st.sampled_from([Notion.CLASSIC_R, Notion.CLASSIC_RS, Notion.COLORED_RS]),
+    st.integers(1, 4),
+    st.integers(1, 4),
+    st.integers(0, 2**31 - 1),
+)
+def test_closed_pairs_still_violate_and_are_closed(G, notion, r, s, seed):
+    """close_pair (the CP-SAT hint) keeps a violating pair violating, and afterwards no
+    node outside both sets would be invalid in S1 + u or S2 + u (the maximality rows)."""
+    import numpy as np
+
+    from rescon.robustness._ip_common import GraphData, close_pair, pair_violates_idx
+
+    gd = GraphData.of(as_network(G))
+    side = np.random.default_rng(seed).integers(0, 3, gd.n)
+    pair = (side == 1, side == 2)
+    if notion is Notion.CLASSIC_R:
+        s = 1
+    A, B = close_pair(gd, pair, notion, r)
+    assert not (A & B).any() and (pair[0] <= A).all() and (pair[1] <= B).all()
+    if pair[0].any() and pair[1].any() and pair_violates_idx(gd, pair, notion, r, s):
+        assert pair_violates_idx(gd, (A, B), notion, r, s)
+    for u in np.flatnonzero(~(A | B)):
+        for S in (A, B):
+            out = [int(w) for w in gd.nbrs[u] if not S[w]]
+            colors = {int(gd.colors[w]) for w in out}
+            invalid = len(out) <= r - 1 and (notion is not Notion.COLORED_RS or len(colors) <= 1)
+            assert not invalid

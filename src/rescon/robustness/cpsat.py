@@ -136,6 +136,8 @@ def decide(
         # the Fiedler size bound alone asks for two disjoint sets of more than n nodes
         return ipc.HOLDS, None
     m = ipc.violation_model(gd, notion, r, s)
+    if hint is not None:
+        hint = ipc.close_pair(gd, hint, notion, r)
     cp, solver, status, v = _solve(m, gd, time_limit, hint, progress, notion)
     if status in (cp.OPTIMAL, cp.FEASIBLE):
         pair = ipc.decode(gd, m, [solver.Value(b) for b in v])
