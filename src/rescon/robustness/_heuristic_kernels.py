@@ -234,6 +234,27 @@ def tabu_partition(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
 
 
 @nb.njit(cache=True)
+def _three_state(indptr, indices, cur, t):
+    """State of the three-label searches: in-degrees, ``cin[side, v]`` (in-neighbours of v
+    in side 1 / 2; row 0 unused), side sizes and the excess
+    ``sum_{v in S1 ∪ S2} max(0, d(v, own side) - t)``."""
+    n = cur.shape[0]
+    deg = np.zeros(n, np.int64)
+    cin = np.zeros((3, n), np.int64)
+    size = np.zeros(3, np.int64)
+    for v in range(n):
+        deg[v] = indptr[v + 1] - indptr[v]
+        size[cur[v]] += 1
+        for j in range(indptr[v], indptr[v + 1]):
+            cin[cur[indices[j]], v] += 1
+    exc = 0
+    for v in range(n):
+        if cur[v] != 0:
+            exc += max(0, deg[v] - cin[cur[v], v] - t)
+    return deg, cin, size, exc
+
+
+@nb.njit(cache=True)
 def tabu_three(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
     """Weighted tabu search over (S1, S2, neither) labels for a classic violating pair.
 
@@ -246,21 +267,8 @@ def tabu_three(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
     np.random.seed(seed)
     n = side.shape[0]
     cur = side.copy()
-    deg = np.zeros(n, np.int64)
-    cin = np.zeros((3, n), np.int64)  # in-neighbours in side 1 / 2 (row 0 unused)
-    size = np.zeros(3, np.int64)
+    deg, cin, size, cost = _three_state(indptr, indices, cur, t)
     wt = np.ones(n, np.int64)
-    for v in range(n):
-        deg[v] = indptr[v + 1] - indptr[v]
-        size[cur[v]] += 1
-        for j in range(indptr[v], indptr[v + 1]):
-            cin[cur[indices[j]], v] += 1
-    cost = 0
-    for v in range(n):
-        if cur[v] != 0:
-            e = deg[v] - cin[cur[v], v] - t
-            if e > 0:
-                cost += e
     best = cost
     bestside = cur.copy()
     tabu_until = np.zeros(n, np.int64)
@@ -360,18 +368,7 @@ def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, 
     np.random.seed(seed)
     n = side.shape[0]
     cur = side.copy()
-    deg = np.zeros(n, np.int64)
-    cin = np.zeros((3, n), np.int64)
-    size = np.zeros(3, np.int64)
-    for v in range(n):
-        deg[v] = indptr[v + 1] - indptr[v]
-        size[cur[v]] += 1
-        for j in range(indptr[v], indptr[v + 1]):
-            cin[cur[indices[j]], v] += 1
-    exc = 0
-    for v in range(n):
-        if cur[v] != 0:
-            exc += max(0, deg[v] - cin[cur[v], v] - t)
+    deg, cin, size, exc = _three_state(indptr, indices, cur, t)
     best = exc if size[1] > 0 and size[2] > 0 else 1 << 60
     bestside = cur.copy()
     for it in range(iters):
