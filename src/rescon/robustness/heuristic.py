@@ -217,13 +217,14 @@ def intensify_classic_r(
     seed: int = 0,
     first: bool = False,
 ) -> list[Pair]:
-    """Tabu restarts aimed one below the best classic max-r bound of ``pairs``.
+    """Tabu and annealing restarts aimed one below the best classic max-r bound of
+    ``pairs``.
 
     With the best pair breaking r = b + 1 (max d = b), look for a partition whose two sides
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
-    tabu search from the spectral bisection and from perturbed best partitions, for at most
-    ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves take
-    about 0.75 s at n = 200). Each success lowers b and continues, or with ``first`` ends
+    searches from the spectral bisection, perturbed best partitions and random labels, for
+    at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves
+    take about 0.75 s at n = 200). Each success lowers b and continues, or with ``first`` ends
     the search (a caller with a prover tries the new bound first). Returns the new pairs.
     """
     k = _k()
