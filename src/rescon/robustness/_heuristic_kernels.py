@@ -234,6 +234,19 @@ def tabu_partition(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
 
 
 @nb.njit(cache=True)
+def _relabel(optr, oidx, cin, cur, size, v, b):
+    """Move node v to side b, updating its out-neighbours' side counts and the sizes."""
+    a = cur[v]
+    for j in range(optr[v], optr[v + 1]):
+        w = oidx[j]
+        cin[a, w] -= 1
+        cin[b, w] += 1
+    cur[v] = b
+    size[a] -= 1
+    size[b] += 1
+
+
+@nb.njit(cache=True)
 def _three_state(indptr, indices, cur, t):
     """State of the three-label searches: in-degrees, ``cin[side, v]`` (in-neighbours of v
     in side 1 / 2; row 0 unused), side sizes and the excess
@@ -331,14 +344,7 @@ def tabu_three(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
                 if cur[v] != 0 and deg[v] - cin[cur[v], v] - t > 0:
                     wt[v] += 1
         v = bv
-        a = cur[v]
-        for j in range(optr[v], optr[v + 1]):
-            w = oidx[j]
-            cin[a, w] -= 1
-            cin[bb, w] += 1
-        cur[v] = bb
-        size[a] -= 1
-        size[bb] += 1
+        _relabel(optr, oidx, cin, cur, size, v, bb)
         cost += bdu
         tabu_until[v] = it + tenure + np.random.randint(tenure + 1)
         if cost < best and size[1] > 0 and size[2] > 0:
@@ -354,7 +360,7 @@ def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, 
     """Simulated annealing over (S1, S2, neither) labels for a classic violating pair.
 
     Minimises ``sum_{v in S1 ∪ S2} max(0, d(v, own side) - t) + idle * |neither|`` with
-    single-node relabellings, the temperature falling linearly from ``temp`` to 0.05.
+    single-node relabellings, the temperature falling linearly from ``temp`` + 0.05 to 0.05.
     Unlike the tabu searches, one move costs O(deg) instead of a scan of all n nodes, so
     millions of moves fit in a second; on random 10-regular graphs (n = 200) it finds
     pairs breaking r = 5 that neither tabu search finds in a minute (about one run of
@@ -396,13 +402,7 @@ def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, 
         dl = du + idle * ((b == 0) - (a == 0))
         if dl > 0 and np.random.random() >= np.exp(-dl / T):
             continue
-        for j in range(optr[v], optr[v + 1]):
-            w = oidx[j]
-            cin[a, w] -= 1
-            cin[b, w] += 1
-        cur[v] = b
-        size[a] -= 1
-        size[b] += 1
+        _relabel(optr, oidx, cin, cur, size, v, b)
         exc += du
         if exc < best and size[1] > 0 and size[2] > 0:
             best = exc

@@ -311,36 +311,30 @@ def _classic_r_cuts(m: LinModel, gd: GraphData, r: int) -> None:
         m.add([(v, 1) for v in y], lo=lb)
 
 
-def _rs_closure(m: LinModel, gd: GraphData, notion: Notion, r: int) -> None:
-    """Maximality rows for the (r, s) notions (valid, keep at least one violating pair).
+def _colored_rs_closure(m: LinModel, gd: GraphData, r: int) -> None:
+    """Maximality rows for colored (r, s) (valid, keep at least one violating pair).
 
-    A node u in neither set that would be invalid in S1 + u (d <= r - 1, and with coloring
-    k <= 1) can join S1: the other nodes of S1 only lose outside in-neighbours, so invalid
-    ones stay invalid, X shrinks (still monochromatic, still < s) and S2 is untouched. Hence
-    some violating pair is closed: every u in R has ``d(u, S_i) >= r`` or (with coloring)
-    ``k(u, S_i) >= 2`` for both sets. With coloring the disjunction is the one linear row
-    ``d + r k >= 2 r`` (k >= 2: holds; k = 1: d >= r; k = 0: d = 0, fails) over exact
-    indicators e[u, c] <= #(in-neighbours of color c outside S_i). Used for colored
-    (r, s) only: on a 3-colored circulant (offsets 1..4) they cut the proof of colored
+    A node u in neither set that would be invalid in S1 + u (d <= r - 1 and k <= 1) can
+    join S1: the other nodes of S1 only lose outside in-neighbours, so invalid ones stay
+    invalid, X shrinks (still monochromatic, still < s) and S2 is untouched. Hence some
+    violating pair is closed: every u in R has ``d(u, S_i) >= r`` or ``k(u, S_i) >= 2`` for
+    both sets, as the one linear row ``d + r k >= 2 r`` (k >= 2: holds; k = 1: d >= r;
+    k = 0: d = 0, fails) over exact indicators e[u, c] <= #(in-neighbours of color c
+    outside S_i). On a 3-colored circulant (offsets 1..4) the rows cut the proof of colored
     (4, 4) at n = 80 from about 62 s to 42 s and settled (3, 3) at n = 120 in 126 s
-    (undecided after 200 s without).
+    (undecided after 200 s without). The same argument holds for classic (r, s), but
+    there the rows made *finding* pairs far slower (a (2, 2) pair of a random 4-regular
+    graph, n = 40: 0.03 s without them, none in 60 s with them), so it has none.
     """
-    colored = notion is Notion.COLORED_RS
     x, y = m.x, m.y
     for u in range(gd.n):
         nb = gd.nbrs[u]
-        deg = len(nb)
-        if deg < r and not colored:
-            continue  # u would be invalid in any set: no row (as for classic r)
         ru = m.new()
         m.add([(x[u], 1), (y[u], 1), (ru, 1)], lo=1, hi=1)
         for S in (x, y):
-            if not colored:
-                m.add([(S[int(w)], 1) for w in nb], hi=deg - r, enforce=(ru, 1))
-                continue
             # d + r k >= 2r with d = deg - sum S_w and k = sum_c e_c
             terms = [(S[int(w)], -1) for w in nb]
-            const = deg
+            const = len(nb)
             cols = gd.colors[nb]
             for c in np.unique(cols):
                 ws = nb[cols == c]
@@ -457,10 +451,7 @@ def violation_model(
                 if lb > 1:
                     m.add([(wv, 1) for wv in w], lo=lb)
         if strengthen and notion is Notion.COLORED_RS:
-            # not for classic (r, s): there the rows made *finding* pairs far slower (a
-            # (2, 2) pair of a random 4-regular graph, n = 40: 0.03 s without them, none
-            # in 60 s with them) while the colored proofs gained (below)
-            _rs_closure(m, gd, notion, r)
+            _colored_rs_closure(m, gd, r)
         xterms = [(x[v], 1) for v in range(n)] + [(y[v], 1) for v in range(n)]
         xterms += [(ws[0][v], -1) for v in range(n)] + [(ws[1][v], -1) for v in range(n)]
         if s - 1 < n:
@@ -521,11 +512,11 @@ def close_pair(gd: GraphData, pair: Pair, notion: Notion, r: int) -> Pair:
     """The pair grown by the maximality argument of the models (a hint that fits them).
 
     For classic r, classic (r, s) and colored (r, s) a node u in neither set that would be
-    invalid in S_i + u joins S_i (see :func:`_classic_r_cuts`, :func:`_rs_closure`),
-    until no such node is left; a violating pair stays violating. Other notions: the pair
-    as given. A hint that breaks the maximality rows is useless to CP-SAT: the closed one
-    turned a classic (2, 2) decision on a random 4-regular graph (n = 40) from undecided
-    after 60 s back into a fraction of a second. O(n (n + m)) worst case.
+    invalid in S_i + u joins S_i until no such node is left; a violating pair stays
+    violating. Other notions: the pair as given. The models of classic r and colored (r, s)
+    only admit closed pairs (:func:`_classic_r_cuts`, :func:`_colored_rs_closure`), so an
+    unclosed hint would be infeasible for them; classic (r, s) has no such rows, where the
+    closed hint is merely a larger pair. O(n (n + m)) worst case.
     """
     if notion not in (Notion.CLASSIC_R, Notion.CLASSIC_RS, Notion.COLORED_RS):
         return pair

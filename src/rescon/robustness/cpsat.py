@@ -3,7 +3,8 @@
 Every notion of SPEC §2 is the exact 0/1 model of :func:`~rescon.robustness._ip_common.
 violation_model` ("a violating pair exists"), solved by CP-SAT with the S1/S2 swap broken,
 ``NUM_WORKERS`` workers and a hint (warm start) from the heuristic pairs of
-:mod:`rescon.robustness.heuristic`. A decision is
+:mod:`rescon.robustness.heuristic`, grown by :func:`~rescon.robustness._ip_common.close_pair`
+to fit the models' maximality rows. A decision is
 
 * *violated* -- with a pair, re-checked by :func:`~rescon.robustness.notions.pair_violates`;
 * *holds* -- the model is proven infeasible;
@@ -21,6 +22,8 @@ arXiv:1810.01784 (see :mod:`rescon.robustness.milp`); the colored models are new
 """
 
 from __future__ import annotations
+
+import functools
 
 from rescon.errors import SolverError, require
 from rescon.network import Network
@@ -227,8 +230,8 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     gd = ipc.GraphData.of(net)
     # cheap pairs first (peeled cuts, no tabu): when their bound is tight, a quick proof
     # ends the search; the tabu searches only run when that quick proof fails
-    effort = 0 if name == "classic_r" else 2
     classic = name == "classic_r"
+    effort = 0 if classic else 2
     pairs = (
         heuristic.candidate_pairs(gd, effort=effort, budget=0.0, classic_only=classic)
         if net.n >= 2
@@ -240,13 +243,14 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl, hint)
 
-    tabu: list = []  # the tabu-refined pairs, computed at the first call only
+    @functools.cache
+    def tabu_pairs() -> list:
+        # the tabu-refined cuts: computed once, however often the search intensifies
+        return heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic)
 
     def more(known):
-        if not tabu:
-            tabu.append(heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic))
-        return tabu[0] + heuristic.intensify_classic_r(
-            gd, known + tabu[0], budget=_budget(gd, time_limit), first=True
+        return tabu_pairs() + heuristic.intensify_classic_r(
+            gd, known + tabu_pairs(), budget=_budget(gd, time_limit), first=True
         )
 
     return ipc.single_figure(

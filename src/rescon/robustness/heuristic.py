@@ -223,8 +223,8 @@ def intensify_classic_r(
     With the best pair breaking r = b + 1 (max d = b), look for a partition whose two sides
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     searches from the spectral bisection, perturbed best partitions and random labels, for
-    at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves
-    take about 0.75 s at n = 200). Each success lowers b and continues, or with ``first`` ends
+    at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves,
+    at most 2 * 10^7, take about 0.75 s at n = 200). Each success lowers b and continues, or with ``first`` ends
     the search (a caller with a prover tries the new bound first). Returns the new pairs.
     """
     k = _k()
@@ -254,9 +254,8 @@ def intensify_classic_r(
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % 2 == 1
         if annealing:
             arep += 1
-            start = rng.integers(1, 3, size=n).astype(np.int64)
-            if arep == 1:
-                start = starts[0].copy()
+            fresh = rng.integers(1, 3, size=n).astype(np.int64)
+            start = starts[0].copy() if arep == 1 else fresh
             _, side = k.anneal_three(
                 gd.indptr,
                 gd.indices,
