@@ -1,7 +1,7 @@
 """``rescon robustness``: the robustness report of a graph file, or one robustness check.
 
 Exit codes: 0 = report printed / the check holds, 1 = the check does not hold (a violating
-pair is printed), 3 = a time limit left the check undecided, 2 = bad input.
+pair is printed), 3 = a time limit (or Ctrl-C) left the check undecided, 2 = bad input.
 """
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rescon._interrupt import graceful
 from rescon.cli._common import COLORS_FILE_HELP, add_graph_input_args, load_graph, print_json
 
 METHODS = ("auto", "exact", "cpsat", "milp", "heuristic")
@@ -24,8 +25,9 @@ examples:
   rescon robustness g.graphml --check r --r 4                    4-robust with coloring?
   rescon robustness g.graphml --check mono                       mono-chromatic robust?
 
-exit codes: 0 report / check holds, 1 check does not hold, 3 undecided (time limit),
-2 bad input.  In the JSON report null means unbounded (holds for every value); F_total and
+exit codes: 0 report / check holds, 1 check does not hold, 3 undecided (time limit or
+Ctrl-C), 2 bad input.  Ctrl-C stops a long solve and prints what is proven so far (as a
+time limit would); press it twice to abort.  In the JSON report null means unbounded (holds for every value); F_total and
 F_local are -1 where not even F = 0 holds, r is 0 for a graph that is not even 1-robust."""
 
 
@@ -124,28 +126,31 @@ def run(args) -> int:
     # progress lines go to stderr, only for a person watching a terminal
     progress = sys.stderr.isatty()
     if notion is None:
-        report = api.robustness_report(
-            net, method=args.method, time_limit=args.time_limit, progress=progress
-        )
+        # figures left open by Ctrl-C carry the note "interrupted (Ctrl-C)"
+        with graceful():
+            report = api.robustness_report(
+                net, method=args.method, time_limit=args.time_limit, progress=progress
+            )
         if args.json:
             print_json(report.to_dict())
         else:
             print(format_report(report, source=args.file, notes=net.notes))
         return 0
 
-    res = api.is_robust(
-        net,
-        notion,
-        r=args.r,
-        s=args.s,
-        method=args.method,
-        time_limit=args.time_limit,
-        progress=progress,
-    )
+    with graceful() as stopped:
+        res = api.is_robust(
+            net,
+            notion,
+            r=args.r,
+            s=args.s,
+            method=args.method,
+            time_limit=args.time_limit,
+            progress=progress,
+        )
     if args.json:
         print_json(res.to_dict())
     else:
-        print(format_check(res, source=args.file, notes=net.notes))
+        print(format_check(res, source=args.file, notes=net.notes, interrupted=stopped.interrupted))
     if res.holds is None:
         return 3
     return 0 if res.holds else 1
@@ -240,8 +245,8 @@ def format_report(report, *, source: str = "", notes=()) -> str:
     ]
     if not all(f.proven for f in report.figures().values()):
         lines.append(
-            "  Bounds are proven; the search ended (time limit, or a heuristic method that"
-            " cannot prove robustness) before they met."
+            "  Bounds are proven; the search ended (time limit, Ctrl-C, or a heuristic method"
+            " that cannot prove robustness) before they met."
         )
     summary = _summary(report)
     if summary:
@@ -262,13 +267,15 @@ _NOTION_TEXT = {
 }
 
 
-def format_check(res, *, source: str = "", notes=()) -> str:
+def format_check(res, *, source: str = "", notes=(), interrupted: bool = False) -> str:
     """A check result in words, with the violating pair when it does not hold."""
     what = _NOTION_TEXT[res.notion.value].format(r=res.r, s=res.s)
     if res.holds is None:
         why = (
             "the heuristic found no violating pair (it cannot prove robustness)"
             if res.method == "heuristic"
+            else "Ctrl-C stopped the search"
+            if interrupted
             else "the time limit stopped the search"
         )
         head = f"undecided: {why}; {source} may or may not be {what}"

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from rescon._interrupt import solve_cpsat
 from rescon.design import _engine
 from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
@@ -187,7 +188,7 @@ class _EdgeCegar:
         if hint is not None:
             for var, val in zip(self.e, hint, strict=True):
                 m.add_hint(var, int(val))
-        status = self.solver.solve(m)
+        status = solve_cpsat(self.solver, m)
         if status == cp.MODEL_INVALID:
             raise SolverError("CP-SAT rejected the augmentation model: " + m.validate())
         if status == cp.INFEASIBLE:

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from rescon._interrupt import solve_cpsat
 from rescon.design import _engine
 from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
@@ -380,7 +381,7 @@ class _Cegar:
             for v, c in enumerate(hint):
                 for cc in range(self.prob.k):
                     self.model.add_hint(self.x[v][cc], int(cc == c))
-        status = self.solver.solve(self.model)
+        status = solve_cpsat(self.solver, self.model)
         bound = None
         if self.prob.cost is not None and status in (cp.OPTIMAL, cp.FEASIBLE):
             bound = self.solver.best_objective_bound / self.scale

@@ -28,6 +28,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from rescon._interrupt import solve_cpsat
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
@@ -524,7 +525,7 @@ def _exact_min_coloring(und: nx.Graph, upper: int, time_limit: float | None) -> 
     solver.parameters.num_workers = 1
     if time_limit is not None:
         solver.parameters.max_time_in_seconds = float(time_limit)
-    status = solver.solve(model)
+    status = solve_cpsat(solver, model)
     if status != cp.OPTIMAL:
         return None
     return {v: int(solver.value(col[v])) for v in nodes}

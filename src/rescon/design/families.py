@@ -26,6 +26,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from rescon._interrupt import solve_cpsat
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
 
@@ -264,7 +265,7 @@ def _proper_k(und: nx.Graph, k: int, time_limit: float | None) -> dict:
     solver.parameters.num_workers = 1
     if time_limit is not None:
         solver.parameters.max_time_in_seconds = float(time_limit)
-    status = solver.solve(model)
+    status = solve_cpsat(solver, model)
     if status in (cp.OPTIMAL, cp.FEASIBLE):
         return {v: int(solver.value(col[v])) for v in und.nodes}
     if status == cp.INFEASIBLE:

@@ -58,6 +58,7 @@ from typing import Any
 
 import numpy as np
 
+from rescon import _interrupt
 from rescon.errors import SolverError
 from rescon.network import Network
 from rescon.robustness.notions import Notion, pair_violates
@@ -564,6 +565,8 @@ class Clock:
         self.deadline = None if time_limit is None else self.t0 + float(time_limit)
 
     def left(self) -> float | None:
+        if _interrupt.requested():  # Ctrl-C under graceful(): stop as on a time limit
+            return 0.0
         if self.deadline is None:
             return None
         return max(0.0, self.deadline - time.perf_counter())
@@ -842,7 +845,13 @@ def build_report(
 
     def done(**figs) -> RobustnessReport:
         if not all(f.proven for k, f in figs.items() if isinstance(f, Figure)):
-            why = "time limit reached" if decide is not None else "heuristic method"
+            why = (
+                "heuristic method"
+                if decide is None
+                else _interrupt.INTERRUPTED
+                if _interrupt.requested()
+                else "time limit reached"
+            )
             notes.append(f"{why}: some figures are proven bounds only (see *_bounds)")
         return RobustnessReport(
             nodes=n,

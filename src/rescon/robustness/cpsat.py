@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 
+from rescon._interrupt import solve_cpsat
 from rescon.errors import SolverError, require
 from rescon.network import Network
 from rescon.robustness import _ip_common as ipc
@@ -105,7 +106,7 @@ def _solve(
     solver.parameters.log_search_progress = bool(progress)
     if progress:
         solver.log_callback = lambda line: ipc.say(True, "cpsat", line)
-    status = solver.Solve(model)
+    status = solve_cpsat(solver, model)
     return cp, solver, status, v
 
 

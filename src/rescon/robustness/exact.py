@@ -48,6 +48,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from rescon import _interrupt
 from rescon.errors import GraphInputError, SolverError
 from rescon.network import Network
 from rescon.robustness.notions import Notion, check_params, pair_violates, parse_notion
@@ -473,7 +474,7 @@ def _search_f_total(
         free = [F for F in range(known_true + 1, known_false) if cached(F + 1)]
         if free:
             mid = free[-1]
-        elif deadline is not None and time.perf_counter() > deadline:
+        elif _interrupt.requested() or (deadline is not None and time.perf_counter() > deadline):
             return known_true, known_false if cert is not None else None, cert, False
         elif galloping:
             mid = min(known_true + step, known_false - 1)
@@ -616,7 +617,12 @@ def exact_figures(net: Network, *, time_limit: float | None = None, progress: bo
     # with coloring valid sets only grow, so the classic F_total is a lower bound
     colored_F_total = _colored_f_total(eng, classic_F_total.lower, r_2, p_2, deadline)
     if not (classic_F_total.proven and colored_F_total.proven):
-        notes.append(f"time limit {time_limit} s reached: some figures are bounds only")
+        why = (
+            _interrupt.INTERRUPTED
+            if _interrupt.requested()
+            else f"time limit {time_limit} s reached"
+        )
+        notes.append(f"{why}: some figures are bounds only")
     eng.release()
     return dict(
         classic_r=classic_r,

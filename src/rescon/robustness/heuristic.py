@@ -32,6 +32,7 @@ import time
 
 import numpy as np
 
+from rescon import _interrupt
 from rescon.network import Network
 from rescon.robustness._ip_common import (
     GraphData,
@@ -249,7 +250,7 @@ def intensify_classic_r(
     nc = max(1, gd.n_colors)
     anneal_from = time.perf_counter() + min(0.25 * budget, 2.0)
     arep = 0
-    while best_b >= 1 and time.perf_counter() < t_end:
+    while best_b >= 1 and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % 2 == 1
         if annealing:

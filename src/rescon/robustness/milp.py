@@ -22,9 +22,11 @@ limit the answer is "unknown" (or bounds), never a guess.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
+from rescon._interrupt import INTERRUPTED, run
 from rescon.errors import SolverError, require
 from rescon.network import Network
 from rescon.robustness import _ip_common as ipc
@@ -98,10 +100,21 @@ def _solve(m: ipc.LinModel, time_limit: float | None, extra_obj=None):
     if nr:
         A = sparse.csr_matrix((vals, (rows, cols)), shape=(nr, nv))
         cons = [optimize.LinearConstraint(A, lo, hi)]
-    res = optimize.milp(
-        c, constraints=cons, integrality=np.ones(nv), bounds=optimize.Bounds(0, 1), options=options
+    return run(
+        lambda: optimize.milp(
+            c,
+            constraints=cons,
+            integrality=np.ones(nv),
+            bounds=optimize.Bounds(0, 1),
+            options=options,
+        ),
+        abandon=_out_of_time,
     )
-    return res
+
+
+def _out_of_time():
+    """What scipy returns on a time limit with nothing found (a Ctrl-C abandons HiGHS)."""
+    return SimpleNamespace(status=1, x=None, fun=None, mip_dual_bound=None, message=INTERRUPTED)
 
 
 def _status(res) -> str:
@@ -194,12 +207,15 @@ def usevitch_panagou_max_r(net: Network, *, time_limit: float | None = None) -> 
     options = {"mip_rel_gap": 0.0, "disp": False}
     if time_limit is not None:
         options["time_limit"] = float(time_limit)
-    res = optimize.milp(
-        c,
-        constraints=[optimize.LinearConstraint(A, lo, hi)],
-        integrality=integrality,
-        bounds=optimize.Bounds(0, ub),
-        options=options,
+    res = run(
+        lambda: optimize.milp(
+            c,
+            constraints=[optimize.LinearConstraint(A, lo, hi)],
+            integrality=integrality,
+            bounds=optimize.Bounds(0, ub),
+            options=options,
+        ),
+        abandon=_out_of_time,
     )
     st = _status(res)
     if st == "infeasible":  # pragma: no cover - the model always has a solution for n >= 2
