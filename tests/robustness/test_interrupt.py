@@ -205,3 +205,18 @@ def test_cli_ctrl_c_prints_the_bounds_and_says_why(tmp_path, capsys):
     out, _ = capsys.readouterr()
     assert code == 3
     assert out.startswith("undecided: Ctrl-C stopped the search")
+
+
+def test_cli_tells_a_terminal_user_how_to_stop_an_unlimited_solve(tmp_path, capsys, monkeypatch):
+    import sys
+
+    from rescon.cli.main import main
+    from rescon.io import write_graph
+
+    path = tmp_path / "g40.graphml"
+    write_graph(nx.random_regular_graph(6, 40, seed=3), path)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(["robustness", str(path)]) == 0
+    assert "no --time-limit: Ctrl-C stops" in capsys.readouterr().err
+    assert main(["robustness", str(path), "--time-limit", "60"]) == 0
+    assert "no --time-limit" not in capsys.readouterr().err

@@ -26,9 +26,10 @@ examples:
   rescon robustness g.graphml --check mono                       mono-chromatic robust?
 
 exit codes: 0 report / check holds, 1 check does not hold, 3 undecided (time limit or
-Ctrl-C), 2 bad input.  Ctrl-C stops a long solve and prints what is proven so far (as a
-time limit would); press it twice to abort.  In the JSON report null means unbounded (holds for every value); F_total and
-F_local are -1 where not even F = 0 holds, r is 0 for a graph that is not even 1-robust."""
+Ctrl-C), 2 bad input, 130 aborted.  Ctrl-C stops a long solve and prints what is proven so
+far (as a time limit would); press it twice to abort.  In the JSON report null means
+unbounded (holds for every value); F_total and F_local are -1 where not even F = 0 holds,
+r is 0 for a graph that is not even 1-robust."""
 
 
 def register(subparsers) -> None:
@@ -125,6 +126,12 @@ def run(args) -> int:
 
     # progress lines go to stderr, only for a person watching a terminal
     progress = sys.stderr.isatty()
+    if progress and args.time_limit is None and net.n > api.AUTO_EXACT_MAX_NODES:
+        print(
+            "[rescon] no --time-limit: Ctrl-C stops and prints what is proven so far",
+            file=sys.stderr,
+            flush=True,
+        )
     if notion is None:
         # figures left open by Ctrl-C carry the note "interrupted (Ctrl-C)"
         with graceful():
