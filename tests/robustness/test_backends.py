@@ -465,6 +465,49 @@ def test_intensify_first_stops_at_the_first_better_pair():
     assert pair_violates_idx(gd, found[0], Notion.CLASSIC_R, b + 1, 1)
 
 
+def test_a_failed_proof_from_below_searches_pairs_once_more():
+    """When the proof at the top and then the first proof from below fail, the figure
+    search runs the pair search again, and a pair from that second run sets the bound.
+    ``decide`` never decides (a stand-in for hopeless proofs); the second search returns
+    the two halves of the graph of the previous test, which break r = 2, so max r = 1."""
+    import numpy as np
+
+    from rescon.robustness._ip_common import UNKNOWN, Clock, GraphData, PairPool, search_figure
+
+    H1 = nx.random_regular_graph(6, 30, seed=3)
+    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
+    G = nx.union(H1, H2)
+    G.add_edges_from((v, v + 30) for v in range(30))
+    gd = GraphData.of(as_network(G))
+    A = np.zeros(60, dtype=bool)
+    A[0] = True
+    halves = np.arange(60) < 30
+    calls = []
+
+    def intensify(left):
+        assert left is None  # no time limit
+        calls.append(len(calls))
+        return [] if len(calls) == 1 else [(halves, ~halves)]
+
+    fig, _ = search_figure(
+        gd,
+        "classic_r",
+        lambda notion, r, s, t, hint: (UNKNOWN, None),
+        PairPool(gd, [(A, ~A)]),
+        lo=1,
+        top=60,
+        clock=Clock(None),
+        steps_left=2,
+        method="test",
+        progress=False,
+        probe=1.0,
+        intensify=intensify,
+    )
+    assert len(calls) == 2
+    assert fig.proven and fig.value == 1
+    assert api.verify_certificate(G, fig.certificate, "classic_r", 2, 1)
+
+
 @settings(max_examples=80, **SETTINGS)
 @given(
     colored_graphs(min_nodes=2, max_nodes=10),

@@ -696,7 +696,7 @@ def search_figure(
     method: str,
     progress: bool,
     probe: float | None = None,
-    intensify: Callable[[], list[Pair]] | None = None,
+    intensify: Callable[[float | None], list[Pair]] | None = None,
 ) -> tuple[Figure, Pair | None]:
     """Largest p in [lo, top] at which ``figure``'s notion holds; ``lo`` is known to hold.
 
@@ -704,9 +704,12 @@ def search_figure(
     The pool supplies the starting upper bound; each decision either proves a lower bound
     or yields a pair with a smaller first failure. With ``probe`` and ``intensify``, the
     first decisions get only ``probe`` seconds; one left open triggers the (costlier)
-    heuristic ``intensify()`` for better pairs, and probing goes on while it finds some. When a proof at the top fails,
-    the remaining time goes to proofs from below, so the lower bound still rises. Returns the figure (bounds when the
-    time runs out or ``decide`` is ``None``) and the pair behind its upper bound.
+    heuristic ``intensify(seconds_left)`` for better pairs, and probing goes on while it
+    finds some. When a proof at the top fails with its full share, the remaining time goes
+    to proofs from below, so the lower bound still rises; the first of those left open
+    (with ``intensify``: after half the time left) gets one more pair search before the
+    rest. Returns the figure (bounds when the time runs out or ``decide`` is ``None``) and
+    the pair behind its upper bound.
     """
     if figure.startswith("classic_s@"):
         # max s at a fixed r: a pair with |X| = m (both sides non-full) breaks (r, m + 1)
@@ -740,6 +743,26 @@ def search_figure(
     bisect = False
     ascending = False  # after a failed proof at the top: raise the lower bound instead
     probing = probe is not None and intensify is not None
+    retried = intensify is None  # the pair search ran again while ascending
+
+    def search_pairs() -> bool:
+        """Run ``intensify``; True when it lowered the upper bound."""
+        nonlocal hi, hp
+        t1 = time.perf_counter()
+        assert intensify is not None
+        hi_before = hi
+        for q in intensify(clock.left()):
+            pool.add(q)
+            f = ffail(q)
+            if f - 1 < hi:
+                hi, hp = f - 1, q
+        say(
+            progress,
+            method,
+            f"{figure}: heuristic search, bound {hi} ({time.perf_counter() - t1:.2f} s)",
+        )
+        return hi < hi_before
+
     while lo < hi and decide is not None:
         if clock.expired():
             break
@@ -754,7 +777,10 @@ def search_figure(
             p = max(lo + 1, hi - (1 << streak) + 1)
         r, s = params(p)
         # one step left (p = lo + 1 = hi): nothing else will need the time
-        t_call = clock.left() if ascending or hi - lo == 1 else clock.share(steps_left)
+        if ascending:
+            t_call = clock.left() if retried else clock.share(2)
+        else:
+            t_call = clock.left() if hi - lo == 1 else clock.share(steps_left)
         if probing and probe is not None:
             t_call = probe if t_call is None else min(probe, t_call)
         t1 = time.perf_counter()
@@ -774,22 +800,15 @@ def search_figure(
         elif probing:
             # a quick proof failed: spend the heuristic budget; when it lowers the bound,
             # probe again (the new bound is often provable at once), else decide for real
-            t1 = time.perf_counter()
-            assert intensify is not None
-            hi_before = hi
-            for q in intensify():
-                pool.add(q)
-                f = ffail(q)
-                if f - 1 < hi:
-                    hi, hp = f - 1, q
-            probing = hi < hi_before
-            say(
-                progress,
-                method,
-                f"{figure}: heuristic search, bound {hi} ({time.perf_counter() - t1:.2f} s)",
-            )
+            probing = search_pairs()
         elif not ascending and p > lo + 1:
             ascending = True
+        elif ascending and not retried and not clock.expired():
+            # a proof from below failed with half the time left: search pairs once more
+            # (afresh) before the rest goes to the proof; on random 10-regular graphs
+            # (n = 200) the annealer's pair breaking r = 5 often came only then
+            retried = True
+            search_pairs()
         else:
             break
     if lo > hi:
@@ -831,7 +850,7 @@ def build_report(
     time_limit: float | None,
     progress: bool,
     mono_decide: Callable | None = None,
-    intensify: Callable[[list[Pair]], list[Pair]] | None = None,
+    intensify: Callable[[list[Pair], float | None], list[Pair]] | None = None,
 ) -> RobustnessReport:
     """Every figure of SPEC §2 from a decision oracle (``None``: heuristic bounds only).
 
@@ -873,7 +892,7 @@ def build_report(
 
     # ---- classic max r (finite for n >= 2: any two singletons break r = n)
     lo_r = cheap_lower_r(gd)
-    more = None if intensify is None else (lambda: intensify(pool.pairs))
+    more = None if intensify is None else (lambda left: intensify(pool.pairs, left))
     classic_r, p_r = search_figure(
         gd,
         "classic_r",
@@ -998,7 +1017,7 @@ def single_figure(
     pairs: Sequence[Pair],
     time_limit: float | None,
     progress: bool,
-    intensify: Callable[[list[Pair]], list[Pair]] | None = None,
+    intensify: Callable[[list[Pair], float | None], list[Pair]] | None = None,
 ) -> Figure:
     """One figure alone: ``"classic_r"``, ``"colored_r"``, ``"classic_F"`` or
     ``"colored_F"`` (F_total), with only the cheap lower bounds (not the whole report)."""
@@ -1009,7 +1028,7 @@ def single_figure(
     pool = PairPool(gd, pairs)
     lo_r = cheap_lower_r(gd)
     lo = lo_r if figure.endswith("_r") else (0 if lo_r else -1)
-    more = None if intensify is None else (lambda: intensify(pool.pairs))
+    more = None if intensify is None else (lambda left: intensify(pool.pairs, left))
     # steps_left=2: a failed proof at the top leaves half the time for proofs from below
     fig, _ = search_figure(
         gd,

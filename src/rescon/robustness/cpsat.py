@@ -24,6 +24,7 @@ arXiv:1810.01784 (see :mod:`rescon.robustness.milp`); the colored models are new
 from __future__ import annotations
 
 import functools
+import itertools
 
 from rescon._interrupt import solve_cpsat
 from rescon.errors import SolverError, require
@@ -110,18 +111,18 @@ def _solve(
     return cp, solver, status, v
 
 
-def _budget(gd: ipc.GraphData, time_limit: float | None) -> float:
+def _budget(gd: ipc.GraphData, time_limit: float | None, left: float | None = None) -> float:
     """Seconds for the pair search once a quick proof failed: the heuristic's own budget,
     or up to a quarter of a generous time limit (at most 0.15 s per node, so small graphs
-    go back to CP-SAT soon). On a random 10-regular graph with n = 200 the pair breaking
-    r = 5 took the annealer 10-40 s, where the proof of the next step is out of reach
-    anyway."""
+    go back to CP-SAT soon), never more than the ``left`` seconds of the time limit. On a
+    random 10-regular graph with n = 200 the pair breaking r = 5 took the annealer 10-40 s
+    or more, where the proof of the next step is out of reach anyway."""
     from rescon.robustness import heuristic
 
     base = heuristic.budget_for(gd)
-    if time_limit is None:
-        return base
-    return max(base, min(0.25 * time_limit, 0.15 * gd.n))
+    if time_limit is not None:
+        base = max(base, min(0.25 * time_limit, 0.15 * gd.n))
+    return base if left is None else min(base, left)
 
 
 def decide(
@@ -204,8 +205,12 @@ def report(
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl, hint, progress=False)
 
-    def more(known):
-        return heuristic.intensify_classic_r(gd, known, budget=_budget(gd, time_limit), first=True)
+    seeds = itertools.count()  # a repeated pair search starts afresh
+
+    def more(known, left):
+        return heuristic.intensify_classic_r(
+            gd, known, budget=_budget(gd, time_limit, left), first=True, seed=next(seeds)
+        )
 
     def mono(tl):
         return decide(gd, Notion.MONO, 1, 1, tl, None)
@@ -249,9 +254,15 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
         # the tabu-refined cuts: computed once, however often the search intensifies
         return heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic)
 
-    def more(known):
+    seeds = itertools.count()  # a repeated pair search starts afresh
+
+    def more(known, left):
         return tabu_pairs() + heuristic.intensify_classic_r(
-            gd, known + tabu_pairs(), budget=_budget(gd, time_limit), first=True
+            gd,
+            known + tabu_pairs(),
+            budget=_budget(gd, time_limit, left),
+            first=True,
+            seed=next(seeds),
         )
 
     return ipc.single_figure(
