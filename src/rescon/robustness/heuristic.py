@@ -210,6 +210,12 @@ def candidate_pairs(
     return out
 
 
+#: after the first seconds, one turn in this many goes to a tabu search, the rest to the
+#: annealer: on random 10-regular graphs (n = 200) its pair breaking r = 5 came about twice
+#: as fast (median about 17 s, 16 of 18 runs within 60 s) as with every other turn
+_TABU_EVERY = 8
+
+
 def intensify_classic_r(
     gd: GraphData,
     pairs: list[Pair],
@@ -225,8 +231,9 @@ def intensify_classic_r(
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     searches from the spectral bisection, perturbed best partitions and random labels, for
     at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves,
-    at most 2 * 10^7, take about 0.75 s at n = 200). Each success lowers b and continues, or with ``first`` ends
-    the search (a caller with a prover tries the new bound first). Returns the new pairs.
+    at most 2 * 10^7, take about 0.75 s at n = 200). Each success lowers b and continues,
+    or with ``first`` ends the search (a caller with a prover tries the new bound first).
+    Returns the new pairs.
     """
     k = _k()
     n = gd.n
@@ -243,8 +250,8 @@ def intensify_classic_r(
     rep = 0
     # restarts: the spectral bisection (several seeds and tenures), then perturbations of
     # the states the search ended in. The two tabu searches alternate (neither finds every
-    # pair first); after 2 s (or a quarter of the budget) the annealer takes every other
-    # turn: the tabu searches found the pairs of random 8-regular graphs (n = 80) within
+    # pair first); after 2 s (or a quarter of the budget) the annealer takes all turns but
+    # one in _TABU_EVERY: the tabu searches found the pairs of random 8-regular graphs (n = 80) within
     # about a second, the annealer alone those of random 10-regular graphs (n = 200),
     # where its successes came from random labels
     nc = max(1, gd.n_colors)
@@ -252,7 +259,7 @@ def intensify_classic_r(
     arep = 0
     while best_b >= 1 and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
-        annealing = time.perf_counter() >= anneal_from and (rep + arep) % 2 == 1
+        annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
         if annealing:
             arep += 1
             fresh = rng.integers(1, 3, size=n).astype(np.int64)
