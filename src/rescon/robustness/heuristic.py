@@ -231,9 +231,9 @@ def intensify_classic_r(
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     searches from the spectral bisection, perturbed best partitions and random labels, for
     at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves,
-    at most 2 * 10^7, take about 0.75 s at n = 200). Each success lowers b and continues,
-    or with ``first`` ends the search (a caller with a prover tries the new bound first).
-    Returns the new pairs.
+    at most 2 * 10^7, take about 0.75 s at n = 200; the last one is shortened to fit). Each
+    success lowers b and continues, or with ``first`` ends the search (a caller with a
+    prover tries the new bound first). Returns the new pairs.
     """
     k = _k()
     n = gd.n
@@ -257,6 +257,7 @@ def intensify_classic_r(
     nc = max(1, gd.n_colors)
     anneal_from = time.perf_counter() + min(0.25 * budget, 2.0)
     arep = 0
+    moves_per_s = 0.0
     while best_b >= 1 and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
@@ -264,6 +265,12 @@ def intensify_classic_r(
             arep += 1
             fresh = rng.integers(1, 3, size=n).astype(np.int64)
             start = starts[0].copy() if arep == 1 else fresh
+            moves = min(50_000 * n, 20_000_000)
+            if moves_per_s > 0:
+                # a run is not interrupted: the last one gets only the moves that fit
+                left = t_end - time.perf_counter()
+                moves = max(1000, min(moves, int(moves_per_s * left)))
+            t_run = time.perf_counter()
             _, side = k.anneal_three(
                 gd.indptr,
                 gd.indices,
@@ -271,12 +278,14 @@ def intensify_classic_r(
                 gd.oidx,
                 start,
                 t,
-                min(50_000 * n, 20_000_000),
+                moves,
                 seed + arep,
                 (0.6, 0.8)[arep % 2],
                 0.05,
                 n // 5,
             )
+            # the fastest rate seen (the first call may include loading the kernel)
+            moves_per_s = max(moves_per_s, moves / max(1e-6, time.perf_counter() - t_run))
         else:
             start = starts[rep % len(starts)].copy()
             if rep >= 6:
