@@ -211,8 +211,9 @@ def candidate_pairs(
 
 
 #: after the first seconds, one turn in this many goes to a tabu search, the rest to the
-#: annealer: on random 10-regular graphs (n = 200) its pair breaking r = 5 came about twice
-#: as fast (median about 17 s, 16 of 18 runs within 60 s) as with every other turn
+#: annealer. On random 10-regular graphs (n = 200, three graphs) the annealer alone found
+#: the pair breaking r = 5 in 16 of 18 runs within 60 s (median about 17 s); with every
+#: other turn to tabu, in 7 of 10 (median about 39 s)
 _TABU_EVERY = 8
 
 
@@ -251,9 +252,9 @@ def intensify_classic_r(
     # restarts: the spectral bisection (several seeds and tenures), then perturbations of
     # the states the search ended in. The two tabu searches alternate (neither finds every
     # pair first); after 2 s (or a quarter of the budget) the annealer takes all turns but
-    # one in _TABU_EVERY: the tabu searches found the pairs of random 8-regular graphs (n = 80) within
-    # about a second, the annealer alone those of random 10-regular graphs (n = 200),
-    # where its successes came from random labels
+    # one in _TABU_EVERY: the tabu searches found the pairs of random 8-regular graphs
+    # (n = 80) within about a second, the annealer alone those of random 10-regular graphs
+    # (n = 200), where its successes came from random labels
     nc = max(1, gd.n_colors)
     anneal_from = time.perf_counter() + min(0.25 * budget, 2.0)
     arep = 0
