@@ -441,18 +441,25 @@ def test_fiedler_size_bound_on_the_complete_graph():
     assert fiedler_size_bound(dg, 1) == 0
 
 
-def test_intensify_first_stops_at_the_first_better_pair():
-    """With ``first=True`` the classic-r pair search returns one pair as soon as it beats
-    the starting bound (here the weak pair ({v}, V - {v}), bound 7), and that pair really
-    breaks r = its bound + 1. Graph: two 6-regular halves joined by a perfect matching."""
-    import numpy as np
-
-    from rescon.robustness._ip_common import GraphData, first_failure, pair_violates_idx
-
+def two_halves():
+    """Two 6-regular halves of 30 nodes joined by a perfect matching: the halves break
+    r = 2 (one outside neighbour each), so max r = 1."""
     H1 = nx.random_regular_graph(6, 30, seed=3)
     H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
     G = nx.union(H1, H2)
     G.add_edges_from((v, v + 30) for v in range(30))
+    return G
+
+
+def test_intensify_first_stops_at_the_first_better_pair():
+    """With ``first=True`` the classic-r pair search returns one pair as soon as it beats
+    the starting bound (here the weak pair ({v}, V - {v}), bound 7), and that pair really
+    breaks r = its bound + 1. Graph: :func:`two_halves`."""
+    import numpy as np
+
+    from rescon.robustness._ip_common import GraphData, first_failure, pair_violates_idx
+
+    G = two_halves()
     gd = GraphData.of(as_network(G))
     A = np.zeros(60, dtype=bool)
     A[0] = True
@@ -469,15 +476,12 @@ def test_a_failed_proof_from_below_searches_pairs_once_more():
     """When the proof at the top and then the first proof from below fail, the figure
     search runs the pair search again, and a pair from that second run sets the bound.
     ``decide`` never decides (a stand-in for hopeless proofs); the second search returns
-    the two halves of the graph of the previous test, which break r = 2, so max r = 1."""
+    the halves of :func:`two_halves`, which break r = 2, so max r = 1."""
     import numpy as np
 
     from rescon.robustness._ip_common import UNKNOWN, Clock, GraphData, PairPool, search_figure
 
-    H1 = nx.random_regular_graph(6, 30, seed=3)
-    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
-    G = nx.union(H1, H2)
-    G.add_edges_from((v, v + 30) for v in range(30))
+    G = two_halves()
     gd = GraphData.of(as_network(G))
     A = np.zeros(60, dtype=bool)
     A[0] = True

@@ -259,6 +259,7 @@ def intensify_classic_r(
     anneal_from = time.perf_counter() + min(0.25 * budget, 2.0)
     arep = 0
     moves_per_s = 0.0
+    adj = (gd.indptr, gd.indices, gd.optr, gd.oidx)
     while best_b >= 1 and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
@@ -273,17 +274,7 @@ def intensify_classic_r(
                 moves = max(1000, min(moves, int(moves_per_s * left)))
             t_run = time.perf_counter()
             _, side = k.anneal_three(
-                gd.indptr,
-                gd.indices,
-                gd.optr,
-                gd.oidx,
-                start,
-                t,
-                moves,
-                seed + arep,
-                (0.6, 0.8)[arep % 2],
-                0.05,
-                n // 5,
+                *adj, start, t, moves, seed + arep, (0.6, 0.8)[arep % 2], 0.05, n // 5
             )
             # the fastest rate seen (the first call may include loading the kernel)
             moves_per_s = max(moves_per_s, moves / max(1e-6, time.perf_counter() - t_run))
@@ -294,31 +285,11 @@ def intensify_classic_r(
                 start[flip] = 3 - start[flip]
             rep += 1
             if rep % 2:
-                _, side = k.tabu_three(
-                    gd.indptr,
-                    gd.indices,
-                    gd.optr,
-                    gd.oidx,
-                    start,
-                    t,
-                    20000,
-                    seed + rep,
-                    (4, 7, 12)[rep % 3],
-                )
+                _, side = k.tabu_three(*adj, start, t, 20000, seed + rep, (4, 7, 12)[rep % 3])
             else:
                 start = np.where(start == 0, base, start)
-                _, side = k.tabu_partition(
-                    gd.indptr,
-                    gd.indices,
-                    gd.optr,
-                    gd.oidx,
-                    start,
-                    t,
-                    20000,
-                    seed + rep,
-                    max(3, n // 15),
-                )
-        ps = k.peel(gd.indptr, gd.indices, gd.optr, gd.oidx, gd.colors, nc, side, 0, t + 1)
+                _, side = k.tabu_partition(*adj, start, t, 20000, seed + rep, max(3, n // 15))
+        ps = k.peel(*adj, gd.colors, nc, side, 0, t + 1)
         if (ps == 1).any() and (ps == 2).any():
             pair = _pair(ps)
             found.append(pair)
