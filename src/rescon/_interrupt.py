@@ -29,6 +29,9 @@ T = TypeVar("T")
 #: the reason recorded where a time limit would be
 INTERRUPTED = "interrupted (Ctrl-C)"
 
+#: the CP-SAT time limit (s) of a solve that starts after a stop was requested
+STOPPED_LIMIT = 0.001
+
 _requested = threading.Event()
 _stoppers: list[Callable[[], Any]] = []
 _active = False
@@ -97,7 +100,7 @@ def solve_cpsat(solver: Any, model: Any, callback: Any = None) -> Any:
     solver.parameters.catch_sigint_signal = False
     if _requested.is_set():
         # already stopping: give the search no time rather than an unbounded run
-        solver.parameters.max_time_in_seconds = 0.001
+        solver.parameters.max_time_in_seconds = STOPPED_LIMIT
     return run(lambda: solver.solve(model, callback), solver.stop_search)
 
 

@@ -159,13 +159,14 @@ def test_an_unstoppable_call_is_abandoned_with_its_out_of_time_answer():
 
 
 def test_a_stop_before_the_solve_gives_it_no_time():
+    """A solve started after Ctrl-C gets the stopped limit instead of an unbounded run."""
     cp_model, model = hard_model()
     solver = cp_model.CpSolver()
     with _interrupt.graceful(message=False):
         ctrl_c()
         time.sleep(0.05)
         status = _interrupt.solve_cpsat(solver, model)
-    assert solver.parameters.max_time_in_seconds < 0.01
+    assert solver.parameters.max_time_in_seconds == _interrupt.STOPPED_LIMIT
     assert status in (cp_model.FEASIBLE, cp_model.UNKNOWN)
 
 
