@@ -268,6 +268,39 @@ def _three_state(indptr, indices, cur, t):
 
 
 @nb.njit(cache=True)
+def _move_delta(optr, oidx, cur, deg, cin, wt, t, v, a, b):
+    """Change of the excess when v moves from side a to side b, weighted by ``wt`` and
+    plain: v's own term, and +-1 for each out-neighbour w on side a (it loses an inside
+    in-neighbour) or side b (it gains one) whose excess term changes."""
+    dl = 0
+    du = 0
+    if a != 0:
+        e = deg[v] - cin[a, v] - t
+        if e > 0:
+            dl -= wt[v] * e
+            du -= e
+    if b != 0:
+        e = deg[v] - cin[b, v] - t
+        if e > 0:
+            dl += wt[v] * e
+            du += e
+    for j in range(optr[v], optr[v + 1]):
+        w = oidx[j]
+        zw = cur[w]
+        if zw == 0:
+            continue
+        ew = deg[w] - cin[zw, w] - t
+        if zw == a:
+            if ew + 1 > 0:
+                dl += wt[w]
+                du += 1
+        elif zw == b and ew > 0:
+            dl -= wt[w]
+            du -= 1
+    return dl, du
+
+
+@nb.njit(cache=True)
 def tabu_three(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
     """Weighted tabu search over (S1, S2, neither) labels for a classic violating pair.
 
@@ -298,31 +331,7 @@ def tabu_three(indptr, indices, optr, oidx, side, t, iters, seed, tenure):
             for b in range(3):
                 if b == a:
                     continue
-                dl = 0
-                du = 0
-                if a != 0:
-                    e = deg[v] - cin[a, v] - t
-                    if e > 0:
-                        dl -= wt[v] * e
-                        du -= e
-                if b != 0:
-                    e = deg[v] - cin[b, v] - t
-                    if e > 0:
-                        dl += wt[v] * e
-                        du += e
-                for j in range(optr[v], optr[v + 1]):
-                    w = oidx[j]
-                    zw = cur[w]
-                    if zw == 0:
-                        continue
-                    ew = deg[w] - cin[zw, w] - t
-                    if zw == a:
-                        if ew + 1 > 0:
-                            dl += wt[w]
-                            du += 1
-                    elif zw == b and ew > 0:
-                        dl -= wt[w]
-                        du -= 1
+                dl, du = _move_delta(optr, oidx, cur, deg, cin, wt, t, v, a, b)
                 if tabu_until[v] > it and cost + du >= best:
                     continue
                 if dl < bd:
@@ -367,14 +376,16 @@ def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, 
     10^7 moves in 12 there, with ``temp`` 0.6-0.8 and ``idle`` 0.02-0.05; a larger
     ``idle`` did worse). The small ``idle`` price keeps the sides from emptying, and no
     move shrinks a side below ``min_side`` nodes (otherwise a lone node, excess deg - t,
-    is a deep trap when t is small; small sets are the peeling's job). Returns ``(best excess, labels)``, best ``1 << 60`` when
-    no state had both sides non-empty; excess 0 is a pair breaking r = t + 1.
+    is a deep trap when t is small; small sets are the peeling's job). Returns
+    ``(best excess, labels)``, best ``1 << 60`` when no state had both sides non-empty;
+    excess 0 is a pair breaking r = t + 1.
     O(iters * deg).
     """
     np.random.seed(seed)
     n = side.shape[0]
     cur = side.copy()
     deg, cin, size, exc = _three_state(indptr, indices, cur, t)
+    ones = np.ones(n, np.int64)
     best = exc if size[1] > 0 and size[2] > 0 else 1 << 60
     bestside = cur.copy()
     for it in range(iters):
@@ -384,21 +395,7 @@ def anneal_three(indptr, indices, optr, oidx, side, t, iters, seed, temp, idle, 
         b = (a + 1 + np.random.randint(2)) % 3
         if a != 0 and size[a] <= max(1, min_side):
             continue
-        du = 0
-        if a != 0:
-            du -= max(0, deg[v] - cin[a, v] - t)
-        if b != 0:
-            du += max(0, deg[v] - cin[b, v] - t)
-        for j in range(optr[v], optr[v + 1]):
-            w = oidx[j]
-            zw = cur[w]
-            if zw == 0:
-                continue
-            ew = deg[w] - cin[zw, w] - t
-            if zw == a and ew >= 0:
-                du += 1
-            elif zw == b and ew > 0:
-                du -= 1
+        _, du = _move_delta(optr, oidx, cur, deg, cin, ones, t, v, a, b)
         dl = du + idle * ((b == 0) - (a == 0))
         if dl > 0 and np.random.random() >= np.exp(-dl / T):
             continue
