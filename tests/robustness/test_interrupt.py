@@ -158,15 +158,16 @@ def test_an_unstoppable_call_is_abandoned_with_its_out_of_time_answer():
     assert got == "gave up"
 
 
-def test_a_stop_before_the_solve_gives_it_no_time():
-    """A solve started after Ctrl-C gets the stopped limit instead of an unbounded run."""
+def test_a_solve_started_after_ctrl_c_returns_unfinished():
+    """A solve started after Ctrl-C (no time limit of its own, on a model whose optimum is
+    out of reach) returns at once, unproven, instead of running unbounded."""
     cp_model, model = hard_model()
     solver = cp_model.CpSolver()
-    with _interrupt.graceful(message=False):
+    with _interrupt.graceful(message=False) as seen:
         ctrl_c()
-        time.sleep(0.05)
+        time.sleep(0.05)  # the handler runs between bytecodes
         status = _interrupt.solve_cpsat(solver, model)
-    assert solver.parameters.max_time_in_seconds == _interrupt.STOPPED_LIMIT
+    assert seen.interrupted
     assert status in (cp_model.FEASIBLE, cp_model.UNKNOWN)
 
 
