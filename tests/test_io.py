@@ -514,6 +514,23 @@ def test_write_is_atomic_on_failure(tmp_path, monkeypatch):
     assert sorted(x.name for x in tmp_path.iterdir()) == ["g.graphml"]
 
 
+def test_write_into_a_missing_folder_names_the_file_asked_for(tmp_path):
+    """The error names the user's path, not the temporary file created next to it."""
+    p = tmp_path / "no-such-dir" / "g.graphml"
+    with pytest.raises(OSError) as info:
+        write_graph(colored_graph(), p)
+    assert info.value.filename == str(p)
+
+
+def test_cli_write_into_a_missing_folder_is_one_line_exit_2(tmp_path, capsys):
+    from rescon.cli.main import main
+
+    out = tmp_path / "no-such-dir" / "g.graphml"
+    assert main(["grow", "--target", "rs=2,2", "--nodes", "9", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"rescon grow: error: {out}: No such file or directory"
+
+
 def test_written_file_has_normal_permissions(tmp_path):
     """The atomic write does not leave the temp file's private 0600 mode behind."""
     p = tmp_path / "g.json"

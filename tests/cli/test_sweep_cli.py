@@ -85,7 +85,18 @@ def test_foreign_db_is_refused_and_kept(cfg, tmp_path, capsys):
     other = tmp_path / "notes.txt"
     other.write_text("my notes\n")
     assert _sweep(cfg, "--db", str(other), "--force-new") == 2
-    assert "not an SQLite file" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "not an SQLite file" in err and "choose another --db" in err
+    assert other.read_text() == "my notes\n"
+
+
+def test_plot_refuses_a_foreign_file_without_naming_sweep_flags(tmp_path, capsys):
+    """rescon plot only reads: its refusal does not point at a --db flag it lacks."""
+    other = tmp_path / "notes.sqlite"
+    other.write_text("my notes\n")
+    assert main(["plot", str(other), "--x", "k", "--y", "agreement_rate"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("not an SQLite file (so not a rescon results database); refusing to use it")
     assert other.read_text() == "my notes\n"
 
 

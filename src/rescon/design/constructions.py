@@ -175,7 +175,8 @@ def _start_graph(
             target, n_colors, min_class=need[0], min_colors_present=need[1], min_nodes=need[2]
         )
         return g, [
-            f"seed: K{g.number_of_nodes()} colored round-robin with {n_colors} colors, "
+            f"seed: K{g.number_of_nodes()} colored round-robin with {n_colors} "
+            f"color{'s' if n_colors != 1 else ''}, "
             f"verified {target.describe()} by the engine"
         ]
     net = as_network(start)

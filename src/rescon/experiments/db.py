@@ -145,6 +145,10 @@ class Probe:
     rows: int = 0
 
 
+#: what a sweep says when the --db path holds a file that is not its database
+_REFUSE_WRITE = "refusing to use or overwrite it (choose another --db)"
+
+
 def connect_readonly(path: str | Path) -> sqlite3.Connection:
     """Open an existing rescon results database read-only (after :func:`probe` accepts it)."""
     p = probe(path)
@@ -171,12 +175,12 @@ def _ro(path: Path) -> sqlite3.Connection:
     return sqlite3.connect(uri, uri=True, timeout=30)
 
 
-def probe(path: str | Path) -> Probe:
+def probe(path: str | Path, *, refuse: str = "refusing to use it") -> Probe:
     """Inspect ``path`` without writing to it.
 
     Returns ``Probe("missing")`` when there is no file, ``Probe("rescon", meta, rows)`` for a
     rescon results database, ``Probe("old-schema", meta)`` for one of another schema
-    version.
+    version. ``refuse`` ends the message of a refusal (a sweep's names its ``--db`` flag).
 
     Raises
     ------
@@ -190,7 +194,6 @@ def probe(path: str | Path) -> Probe:
         return Probe("missing", {})
     if path.is_dir():
         raise DatabaseError(f"{path}: is a directory, not a results database")
-    refuse = "refusing to use or overwrite it (choose another --db)"
     with open(path, "rb") as fh:
         head = fh.read(len(_SQLITE_MAGIC))
     if not head:
@@ -310,7 +313,7 @@ class ResultsDB:
             When refused; the message says why and which flag would change the decision.
         """
         path = Path(path)
-        found = probe(path)
+        found = probe(path, refuse=_REFUSE_WRITE)
         replaced = False
         if found.state == "old-schema":
             if not force_new:
