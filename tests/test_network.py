@@ -84,6 +84,19 @@ def test_partial_colors_error_names_node():
         as_network(g)
 
 
+def test_nan_color_is_a_missing_color_not_a_color_of_its_own():
+    """NaN (pandas' and numpy's missing value) is no color: with other colors present it is
+    the missing-color error, never one extra color per NaN node (NaN != NaN)."""
+    g = nx.path_graph(4)
+    nx.set_node_attributes(g, {0: "r", 1: float("nan"), 2: np.float64("nan"), 3: "r"}, "color")
+    with pytest.raises(GraphInputError, match="node 1 has no color"):
+        as_network(g)
+    nx.set_node_attributes(g, float("nan"), "color")
+    assert as_network(g).n_colors == 1
+    with pytest.raises(GraphInputError, match="node 2 has color nan, a missing value"):
+        as_network(nx.path_graph(3)).with_coloring({0: 1, 1: 1, 2: float("nan")})
+
+
 def test_colors_mapping_overrides_and_unknown_nodes():
     """colors= overrides the attribute; naming an unknown node is an error naming it."""
     g = nx.path_graph(3)

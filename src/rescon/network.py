@@ -11,7 +11,8 @@ Conventions (SPEC §1)
   **in-neighbours** of v. An undirected edge counts in both directions.
 * Self-loops and parallel edges are ignored; :attr:`Network.notes` says so.
 * A graph without any color is a one-color network (color label ``0``). A graph where some
-  nodes have a color and others do not is an error naming the first uncolored node.
+  nodes have a color and others do not is an error naming the first uncolored node. A NaN
+  color (how pandas and numpy write a missing value) counts as no color.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from __future__ import annotations
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
+
+import math
 
 import networkx as nx
 import numpy as np
@@ -185,7 +188,7 @@ class Network:
                 raise GraphInputError(
                     f"coloring has {len(values)} entries for a graph of {self.n} nodes"
                 )
-        colors, color_labels = _encode_colors(values)
+        colors, color_labels = _encode_colors(values, self.labels)
         return Network(
             labels=self.labels,
             indptr=self.indptr,
@@ -218,10 +221,18 @@ class Network:
         return as_network(g, colors=colors)
 
 
-def _encode_colors(values: list) -> tuple[np.ndarray, tuple]:
+def _is_missing(c: Any) -> bool:
+    # NaN is how pandas and numpy spell "no value"; as a dict key each NaN object would
+    # also be a color of its own (NaN != NaN), so nodes would be silently told apart
+    return c is None or (isinstance(c, float) and math.isnan(c))
+
+
+def _encode_colors(values: list, labels: tuple) -> tuple[np.ndarray, tuple]:
     ids: dict = {}
     out = np.empty(len(values), dtype=np.int32)
     for i, v in enumerate(values):
+        if _is_missing(v):
+            raise GraphInputError(f"node {labels[i]!r} has color {v!r}, a missing value")
         try:
             out[i] = ids.setdefault(v, len(ids))
         except TypeError:
@@ -285,7 +296,7 @@ def as_network(
             c = colors[lab]
         else:
             c = graph.nodes[lab].get(color_attr)
-        if c is None:
+        if _is_missing(c):
             first_missing = lab if first_missing is None else first_missing
         else:
             have += 1
@@ -296,7 +307,7 @@ def as_network(
         raise GraphInputError(
             f"node {first_missing!r} has no color ({color_attr!r}) while {have} other nodes have one"
         )
-    col, color_labels = _encode_colors(values)
+    col, color_labels = _encode_colors(values, labels)
 
     notes = []
     in_sets: list[set[int]] = [set() for _ in range(n)]
