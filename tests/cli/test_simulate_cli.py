@@ -129,6 +129,7 @@ def test_worst_case_blocks_and_robust_graph_says_none_exists(capsys, graph_file,
         (["--adversaries", "n0,n2"], "one color"),
         (["--F", "-1"], "--F must be >= 0"),
         (["--steps", "0"], "--steps must be >= 1"),
+        (["--steps", "10000000000000"], "GiB for the run's per-round arrays"),
         (["--attack", "nope"], "unknown attack 'nope'"),
         (["--adversaries", "n0,n1", "--model", "local"], "F-local model allows at most F=1"),
     ],
@@ -147,6 +148,12 @@ def test_bad_init_file_exits_2(capsys, graph_file, tmp_path):
     init.write_text(json.dumps({"ghost": 1.0}))
     code, _, err = run_cli(capsys, graph_file, "--F", 1, "--init", init)
     assert code == 2 and "unknown node 'ghost'" in err
+    init.write_bytes(b"\xff\xfe")
+    code, _, err = run_cli(capsys, graph_file, "--F", 1, "--init", init)
+    assert code == 2 and err.strip().endswith(f"--init {init}: not UTF-8 text")
+    missing = tmp_path / "nope.json"
+    code, _, err = run_cli(capsys, graph_file, "--F", 1, "--init", missing)
+    assert code == 2 and err.strip().endswith(f"--init {missing}: No such file or directory")
 
 
 def test_allow_any_adversaries_flag(capsys, graph_file):

@@ -40,6 +40,7 @@ def colored_path():
         ({"init": {"b": np.inf}}, "node 'b' is not finite"),
         ({"init": {"q": 1.0}}, "unknown node 'q'"),
         ({"steps": 0}, "`steps` must be an integer >= 1, got 0"),
+        ({"steps": 10**13}, "steps=10000000000000 needs about"),  # refused before allocating
         ({"algorithm": "msr"}, "unknown algorithm 'msr'"),
         ({"model": "global"}, "unknown threat model 'global'"),
         ({"attack": "boom"}, "unknown attack 'boom'"),

@@ -124,13 +124,17 @@ def _lookup(by_str: dict[str, Any], token: str, what: str):
 def _read_init(path: str, by_str: dict[str, Any]) -> dict:
     from rescon.errors import GraphInputError
 
-    with open(path, encoding="utf-8") as fh:
-        try:
+    try:
+        with open(path, encoding="utf-8") as fh:
             data = json.load(fh)
-        except json.JSONDecodeError as exc:
-            raise GraphInputError(
-                f"--init {path}: not valid JSON ({exc.msg}, line {exc.lineno})"
-            ) from None
+    except json.JSONDecodeError as exc:
+        raise GraphInputError(
+            f"--init {path}: not valid JSON ({exc.msg}, line {exc.lineno})"
+        ) from None
+    except UnicodeDecodeError:
+        raise GraphInputError(f"--init {path}: not UTF-8 text") from None
+    except OSError as exc:
+        raise GraphInputError(f"--init {path}: {exc.strerror or exc}") from None
     if not isinstance(data, dict):
         raise GraphInputError(f"--init {path}: expected a JSON object node -> value")
     out = {}
@@ -207,6 +211,9 @@ def run(args) -> int:
         byzantine=True if args.byzantine else None,
         allow_any_adversaries=allow,
         early_stop=args.early_stop,
+        # only --save and --plot read the trajectories; without them a long run needs
+        # O(steps) memory, not O(steps * n)
+        keep_trajectories=bool(args.save or args.plot),
     )
     if args.save:
         result.to_csv(args.save)

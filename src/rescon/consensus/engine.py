@@ -10,6 +10,7 @@ in Python around the compiled round (no per-node Python in either case).
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -254,6 +255,34 @@ def _check_model(S: _Setup, adv: np.ndarray, allow_any: bool) -> None:
             )
 
 
+def _physical_memory() -> int | None:
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def _check_memory(S: _Setup, n: int, d: int, adv: np.ndarray, byz: bool) -> None:
+    """Refuse a run whose per-round arrays cannot fit in this machine's memory.
+
+    Without this, a huge ``steps`` ends in a MemoryError traceback or, with overcommit, in
+    the process being killed half-way; the message says what to change instead."""
+    per_round = (1 + 2 * d) + 2 * adv.size * d  # spread, min, max; attack values (+ clean copy)
+    if S.keep:
+        per_round += n * d
+    if byz and adv.size:
+        per_round += 2 * d * int(np.isin(S.net.indices, adv).sum())
+    need = 8 * (S.steps + 1) * per_round
+    have = _physical_memory()
+    if have is not None and need > 0.8 * have:
+        hint = " or keep no trajectories (keep_trajectories=False; CLI: no --save/--plot)"
+        hint = hint if S.keep else ""
+        raise GraphInputError(
+            f"steps={S.steps} needs about {need / 2**30:.1f} GiB for the run's per-round arrays, "
+            f"more than this machine's {have / 2**30:.1f} GiB: use fewer steps{hint}"
+        )
+
+
 def _execute(
     S: _Setup,
     adv: np.ndarray,
@@ -276,6 +305,7 @@ def _execute(
     M0 = np.ascontiguousarray(x0[active].max(axis=0))
     is_adv = ~active
     ctx = AttackContext(labels=net.labels, adv=adv, normal=active, init=x0, rng=rng, byzantine=byz)
+    _check_memory(S, n, d, adv, byz)
     steps = S.steps
     colors = net.colors
     traj = np.empty((steps + 1 if S.keep else 0, n, d))
