@@ -17,11 +17,10 @@ Conventions (SPEC §1)
 
 from __future__ import annotations
 
+import math
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
-
-import math
 
 import networkx as nx
 import numpy as np

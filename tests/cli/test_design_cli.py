@@ -147,6 +147,33 @@ def test_grow_and_check(tmp_path, capsys):
     assert _json(capsys)["holds"] is True
 
 
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [
+        (["--target", "mono", "--colors", "4"], "needs at least 5 colors (Theorem 4)"),
+        (["--target", "rs=2,2", "--classic", "--colors", "3"], "it takes no --colors"),
+    ],
+)
+def test_grow_refuses_a_color_count_it_would_ignore(tmp_path, capsys, extra, needle):
+    """--colors that the growth could not honour is an error, not silently another count."""
+    out = tmp_path / "x.graphml"
+    assert main(["grow", "--nodes", "9", "--out", str(out), *extra]) == 2
+    assert needle in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("command", ["design", "augment", "robustness"])
+@pytest.mark.parametrize("value", ["0", "-2", "nan"])
+def test_time_limit_flag_must_be_positive(tmp_path, capsys, command, value):
+    path = tmp_path / "c.edgelist"
+    path.write_text("1 2\n2 3\n3 1\n")
+    extra = {"design": ["--colors", "2", "--target", "F_total=0"], "augment": ["--target", "r=1"]}
+    argv = [command, str(path), *extra.get(command, []), "--time-limit", value]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"rescon {command}: error: --time-limit must be > 0 seconds, got {float(value):g}"
+
+
 def test_grow_bad_start(tmp_path, capsys):
     """A start graph that misses the target is refused (exit 2, one line)."""
     start = tmp_path / "p.graphml"

@@ -91,6 +91,17 @@ def test_mono_growth():
         assert c.verify() is True
 
 
+def test_mono_growth_with_more_colors_stays_mono_robust_and_fewer_is_refused():
+    """New nodes may draw from more than five colors (the rule never reads their own
+    color); fewer than five is refused with Theorem 4's reason."""
+    for seed in range(6):
+        c = mono_robust_growth(15, seed=seed, n_colors=6 + seed % 3)
+        assert 5 <= c.network.n_colors <= 6 + seed % 3
+        assert c.verify() is True
+    with pytest.raises(GraphInputError, match="at least 5 colors"):
+        mono_robust_growth(10, n_colors=4)
+
+
 @pytest.mark.parametrize("F", [1, 2, 3])
 @pytest.mark.parametrize("tree", ["path", "star", "random"])
 def test_f_elemental(F, tree):

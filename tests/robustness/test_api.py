@@ -200,6 +200,29 @@ def test_time_limit_zero_gives_bounds_not_made_up_values():
             assert fig.value == ref.value
 
 
+@pytest.mark.parametrize("bad", [-1, float("nan"), True, "3"])
+def test_bad_time_limit_is_refused_by_every_front_door(bad):
+    """A negative, NaN or non-numeric time limit is a one-line error naming `time_limit`
+    (it used to be accepted and ignored by the exact engine)."""
+    from rescon.design import design_coloring, min_colors, min_edge_augmentation
+
+    G = nx.cycle_graph(5)
+    calls = [
+        lambda: api.is_robust(G, "classic_r", r=2, time_limit=bad),
+        lambda: api.robustness_report(G, time_limit=bad),
+        lambda: api.max_r(G, time_limit=bad),
+        lambda: api.max_s(G, 1, time_limit=bad),
+        lambda: api.f_total(G, time_limit=bad),
+        lambda: api.f_local(G, time_limit=bad),
+        lambda: design_coloring(G, 2, "F_total=0", time_limit=bad),
+        lambda: min_colors(G, "F_total=0", time_limit=bad),
+        lambda: min_edge_augmentation(G, "F_total=1", time_limit=bad),
+    ]
+    for call in calls:
+        with pytest.raises(GraphInputError, match=r"`time_limit` must be a number >= 0"):
+            call()
+
+
 def test_import_is_light():
     """Importing rescon.robustness (and its api) neither imports numba nor compiles."""
     code = (

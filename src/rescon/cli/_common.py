@@ -57,6 +57,14 @@ def load_graph(args):
     )
 
 
+def check_time_limit_flag(value: float | None) -> None:
+    """``--time-limit`` must be a positive number of seconds (NaN refused too)."""
+    if value is not None and not value > 0:
+        from rescon.errors import GraphInputError
+
+        raise GraphInputError(f"--time-limit must be > 0 seconds, got {value:g}")
+
+
 def print_json(obj: Any) -> None:
     """One JSON object on one stdout line."""
     # labels may be non-JSON types (tuples print as lists); anything else as str

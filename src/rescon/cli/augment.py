@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from rescon.cli._common import print_json, write_result_graph
+from rescon.cli._common import check_time_limit_flag, print_json, write_result_graph
 
 EPILOG = """\
 targets (classic notions): rs=R,S  r=R  F_total=F (= rs=F+1,F+1)
@@ -46,6 +46,7 @@ def run(args) -> int:
     from rescon.design import min_edge_augmentation
     from rescon.io import read_graph
 
+    check_time_limit_flag(args.time_limit)
     net = read_graph(args.file)
     res = min_edge_augmentation(net, args.target, method=args.method, time_limit=args.time_limit)
     out = write_result_graph(res, args)

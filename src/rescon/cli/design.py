@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from rescon.cli._common import print_json, write_result_graph
+from rescon.cli._common import check_time_limit_flag, print_json, write_result_graph
 
 EPILOG = """\
 targets (one syntax for design, grow, augment):
@@ -121,6 +121,7 @@ def run(args) -> int:
 
     if args.k < 1:
         raise GraphInputError(f"--colors must be >= 1, got {args.k}")
+    check_time_limit_flag(args.time_limit)
     net = read_graph(args.file)
     fixed = read_colors(args.fixed) if args.fixed else None
     res = design_coloring(

@@ -17,7 +17,8 @@ targets and rules:
         rule ii   max(R,S) of one color + 1 of another
         rule iii  three neighbours of distinct colors
   --target r=R     R-robust with coloring: rule i = R neighbours of any color, rule iii
-  --target mono    K5 with 5 colors, each new node joined to 3 distinct colors (--rule ignored)
+  --target mono    K5 with 5 colors, each new node joined to 3 distinct colors (--rule ignored;
+                   new nodes draw their color from --colors K >= 5, default 5)
   --classic        classic (R,S)-robust: R+S-1 neighbours (LeBlanc et al. 2013)
   --rule mixed     an applicable rule at random for each node (default)
 
@@ -48,9 +49,9 @@ def register(subparsers) -> None:
     p.add_argument(
         "--colors",
         type=int,
-        default=3,
+        default=None,
         metavar="K",
-        help="number of colors new nodes draw from (default 3)",
+        help="number of colors new nodes draw from (default 3; mono: 5, at least 5)",
     )
     p.add_argument("--classic", action="store_true", help="classic (one-color) growth")
     p.add_argument("--seed", type=int, help="random seed")
@@ -75,14 +76,17 @@ def run(args) -> int:
     tgt = parse_target(args.target)
     if tgt.maximize:
         raise GraphInputError("--target max:F_total is not a growth target")
-    if args.colors < 1:
+    if args.colors is not None and args.colors < 1:
         raise GraphInputError(f"--colors must be >= 1, got {args.colors}")
+    if args.classic and args.colors is not None:
+        raise GraphInputError("--classic grows a one-color graph; it takes no --colors")
+    n_colors = args.colors
     start = read_graph(args.start) if args.start else None
     r, s = int(tgt.r or 1), int(tgt.s or 1)
     if tgt.kind == "mono":
         if start is not None:
             raise GraphInputError("--target mono grows from K5; --start is not supported")
-        con = mono_robust_growth(args.nodes, seed=args.seed)
+        con = mono_robust_growth(args.nodes, seed=args.seed, n_colors=n_colors or 5)
     elif args.classic:
         if tgt.kind == "r":
             con = grow_classic_rs(r, 1, args.nodes, seed=args.seed, start=start)
@@ -92,11 +96,11 @@ def run(args) -> int:
         if args.rule == "ii":
             raise GraphInputError("rule 'ii' is for rs targets; r targets take i, iii or mixed")
         con = grow_r_colored(
-            r, args.nodes, rule=args.rule, n_colors=args.colors, seed=args.seed, start=start
+            r, args.nodes, rule=args.rule, n_colors=n_colors or 3, seed=args.seed, start=start
         )
     else:
         con = grow_rs_colored(
-            r, s, args.nodes, rule=args.rule, n_colors=args.colors, seed=args.seed, start=start
+            r, s, args.nodes, rule=args.rule, n_colors=n_colors or 3, seed=args.seed, start=start
         )
     write_graph(con.network, args.out)
     if args.json:

@@ -10,7 +10,13 @@ import argparse
 import sys
 
 from rescon._interrupt import graceful
-from rescon.cli._common import COLORS_FILE_HELP, add_graph_input_args, load_graph, print_json
+from rescon.cli._common import (
+    COLORS_FILE_HELP,
+    add_graph_input_args,
+    check_time_limit_flag,
+    load_graph,
+    print_json,
+)
 
 METHODS = ("auto", "exact", "cpsat", "milp", "heuristic")
 CHECKS = ("rs", "r", "mono")
@@ -85,8 +91,7 @@ def _fail(msg: str):
 
 def _validate(args) -> str | None:
     """Check the flag combination before any file is read; returns the notion name."""
-    if args.time_limit is not None and not args.time_limit > 0:
-        _fail(f"--time-limit must be > 0 seconds, got {args.time_limit:g}")
+    check_time_limit_flag(args.time_limit)
     for name in ("r", "s"):
         val = getattr(args, name)
         if val is not None and val < 1:

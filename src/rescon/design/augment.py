@@ -34,7 +34,7 @@ from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError, SolverError, require
 from rescon.network import Network, as_network
-from rescon.robustness.notions import Notion
+from rescon.robustness.notions import Notion, check_time_limit
 from rescon.robustness.results import Certificate
 
 __all__ = ["EXACT_AUGMENT_MAX_NODES", "AugmentResult", "min_edge_augmentation"]
@@ -303,10 +303,11 @@ def min_edge_augmentation(
         raise GraphInputError("min_edge_augmentation needs a yes/no target, not 'max:F_total'")
     if method not in _METHODS:
         raise GraphInputError(f"unknown method {method!r}; valid methods: {', '.join(_METHODS)}")
+    time_limit = check_time_limit(time_limit)
     net = as_network(G)
     net = net.with_coloring(np.zeros(net.n, dtype=np.int64)) if net.n_colors > 1 else net
     notion, r, s = tgt.params
-    deadline = None if time_limit is None else t0 + float(time_limit)
+    deadline = None if time_limit is None else t0 + time_limit
     if method == "auto":
         method = "exact" if net.n <= EXACT_AUGMENT_MAX_NODES else "heuristic"
     cands = _candidates(net)

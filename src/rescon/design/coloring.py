@@ -38,7 +38,7 @@ from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError, SolverError, require
 from rescon.network import Network, as_network
-from rescon.robustness.notions import Notion
+from rescon.robustness.notions import Notion, check_time_limit
 from rescon.robustness.results import Certificate
 
 __all__ = ["EXACT_DESIGN_MAX_NODES", "ColoringResult", "design_coloring", "min_colors"]
@@ -733,8 +733,7 @@ def design_coloring(
         raise GraphInputError("design_coloring takes colored targets; drop classic=True")
     if method not in _METHODS:
         raise GraphInputError(f"unknown method {method!r}; valid methods: {', '.join(_METHODS)}")
-    if time_limit is not None and not (isinstance(time_limit, int | float) and time_limit > 0):
-        raise GraphInputError(f"`time_limit` must be a positive number, got {time_limit!r}")
+    time_limit = check_time_limit(time_limit)
     prob = _problem(G, k, fixed, capacity, cost)
     if method == "auto":
         method = (
@@ -909,6 +908,7 @@ def min_colors(
     tgt = parse_target(target)
     if tgt.maximize:
         raise GraphInputError("min_colors needs a yes/no target, not 'max:F_total'")
+    time_limit = check_time_limit(time_limit)
     net = as_network(G)
     max_k = net.n if max_k is None else int(max_k)
     if max_k < 1:
@@ -923,7 +923,7 @@ def min_colors(
         return design_coloring(
             net, max_k, tgt, fixed=fixed, method=method, time_limit=time_limit, seed=seed
         )
-    deadline = None if time_limit is None else t0 + float(time_limit)
+    deadline = None if time_limit is None else t0 + time_limit
     for k in range(start, max_k + 1):
         left = _remaining(deadline)
         if left is not None and left <= 0:

@@ -380,15 +380,24 @@ def grow_classic_rs(
     return _grow(target, "classic", n_nodes, "classic", ("classic",), 1, seed, start)
 
 
-def mono_robust_growth(n_nodes: int, *, seed: Any = None, n_attach: int = 3) -> Construction:
+def mono_robust_growth(
+    n_nodes: int, *, seed: Any = None, n_attach: int = 3, n_colors: int = 5
+) -> Construction:
     """Mono-chromatic robust network: K5 with five colors, then each new node attached to
     ``n_attach >= 3`` existing nodes covering at least three distinct colors.
 
-    The new node's color is drawn from the five. Section 5 (after Theorem 5); the proof is
-    Theorem 2's case analysis with "three distinct colors outside" as the counting rule.
+    The new node's color is drawn from ``n_colors >= 5`` colors (the five of K5 and any
+    further ones; Theorem 4: fewer than five colors are never mono-chromatic robust). Section
+    5 (after Theorem 5); the proof is Theorem 2's case analysis with "three distinct colors
+    outside" as the counting rule, which never looks at the new node's own color.
     """
     n_nodes = _check_int("n_nodes", n_nodes, 5)
     n_attach = _check_int("n_attach", n_attach, 3)
+    n_colors = _check_int("n_colors", n_colors, 1)
+    if n_colors < 5:
+        raise GraphInputError(
+            f"n_colors={n_colors}: mono-chromatic robustness needs at least 5 colors (Theorem 4)"
+        )
     rng = _rng(seed)
     g = nx.complete_graph(5)
     for v in g.nodes:
@@ -402,7 +411,7 @@ def mono_robust_growth(n_nodes: int, *, seed: Any = None, n_attach: int = 3) -> 
         if extra > 0:
             nbrs += _pick(rng, rest, extra)
         new = _next_label(g)
-        g.add_node(new, color=int(rng.integers(5)))
+        g.add_node(new, color=int(rng.integers(n_colors)))
         g.add_edges_from((u, new) for u in nbrs)
     return Construction(
         network=as_network(g),
@@ -410,6 +419,7 @@ def mono_robust_growth(n_nodes: int, *, seed: Any = None, n_attach: int = 3) -> 
         notes=(
             "seed: K5 with 5 distinct colors",
             f"each new node attached to {n_attach} nodes covering 3 distinct colors",
+            f"new nodes' colors drawn from {n_colors} colors",
         ),
     )
 

@@ -32,7 +32,13 @@ from typing import Any
 
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
-from rescon.robustness.notions import Notion, check_params, pair_violates, parse_notion
+from rescon.robustness.notions import (
+    Notion,
+    check_params,
+    check_time_limit,
+    pair_violates,
+    parse_notion,
+)
 from rescon.robustness.results import Certificate, CheckResult, Figure, RobustnessReport
 
 __all__ = [
@@ -153,6 +159,7 @@ def is_robust(
     (False, True)
     """
     net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
     notion = parse_notion(notion)
     r_, s_ = check_params(notion, r, s)
     backend = get_backend(method, net)
@@ -203,6 +210,7 @@ def robustness_report(
     (3, True, 2)
     """
     net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
     backend = get_backend(method, net)
     return backend.report(net, time_limit=time_limit, progress=progress)
 
@@ -312,6 +320,7 @@ def max_r(
     3
     """
     net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
     if ex is not None:
         return ex.r_figure(net, colored=colored)
@@ -343,6 +352,7 @@ def max_s(
     True
     """
     net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
     notion = Notion.COLORED_RS if colored else Notion.CLASSIC_RS
     r_, _ = check_params(notion, r, 1)
     ex = _exact_or_none(method, net)
@@ -383,6 +393,7 @@ def f_total(
     3
     """
     net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
     if ex is not None:
         return ex.f_total_figure(net, colored=colored, time_limit=time_limit)
@@ -411,6 +422,7 @@ def f_local(
     1
     """
     net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
     if ex is not None:
         # the exact engine's figures are always proven

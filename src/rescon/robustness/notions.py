@@ -88,6 +88,20 @@ def check_params(notion: Notion, r: Any, s: Any) -> tuple[int, int]:
     return out[0], out[1]
 
 
+def check_time_limit(time_limit: Any) -> float | None:
+    """Validate a ``time_limit`` in seconds: ``None`` (no limit) or a number >= 0, where 0
+    leaves only what needs no search (bounds from cheap conditions)."""
+    if time_limit is None:
+        return None
+    if (
+        isinstance(time_limit, bool)
+        or not isinstance(time_limit, int | float)
+        or not time_limit >= 0  # also refuses NaN
+    ):
+        raise GraphInputError(f"`time_limit` must be a number >= 0 (seconds), got {time_limit!r}")
+    return float(time_limit)
+
+
 def _counts(v: Hashable, S: set, in_nbrs: dict, color: dict, notion: Notion, r: int) -> bool:
     outside = [u for u in in_nbrs[v] if u not in S]
     d = len(outside)
