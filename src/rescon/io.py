@@ -377,34 +377,41 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
     return out
 
 
-def _match_colors(graph, colors: Mapping, source: str) -> dict:
-    """Map colors keys to node labels (exact key first, then ``str(label)``)."""
-    by_str: dict[str, Any] = {}
-    clash: set[str] = set()
-    for lab in graph.nodes:
-        s = str(lab)
-        if s in by_str and by_str[s] != lab:
-            clash.add(s)
-        by_str[s] = lab
-    out = {}
-    for key, color in colors.items():
+class LabelMatcher:
+    """Find node labels from text keys (colors files, CLI node lists): the key itself when
+    it is a label, else the one label that prints as the key; a key that several labels
+    print as (the int 1 and the string "1") is an error, never a silent pick."""
+
+    def __init__(self, labels: Iterable[Hashable]):
+        self.labels = set(labels)
+        self.by_str: dict[str, Any] = {}
+        self.clash: set[str] = set()
+        for lab in self.labels:
+            s = str(lab)
+            if s in self.by_str and self.by_str[s] != lab:
+                self.clash.add(s)
+            self.by_str[s] = lab
+
+    def find(self, key: Any, source: str) -> Any:
         try:
-            exact = key in graph
+            if key in self.labels:
+                return key
         except TypeError:
-            exact = False
-        if exact:
-            out[key] = color
-            continue
+            pass
         s = str(key)
-        if s in by_str and s not in clash:
-            out[by_str[s]] = color
-            continue
-        if s in clash:
+        if s in self.clash:
             raise GraphInputError(
                 f"{source}: node {key!r} is ambiguous (several node labels print as {s!r})"
             )
-        raise GraphInputError(f"{source} names unknown node {key!r}")
-    return out
+        if s in self.by_str:
+            return self.by_str[s]
+        raise GraphInputError(f"{source}: unknown node {key!r}")
+
+
+def _match_colors(graph, colors: Mapping, source: str) -> dict:
+    """Map colors keys to node labels (see :class:`LabelMatcher`)."""
+    match = LabelMatcher(graph.nodes)
+    return {match.find(key, source): color for key, color in colors.items()}
 
 
 # ---------------------------------------------------------------------------- read_graph

@@ -106,22 +106,7 @@ def register(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def _label_map(labels) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for lab in labels:
-        out.setdefault(str(lab), lab)
-    return out
-
-
-def _lookup(by_str: dict[str, Any], token: str, what: str):
-    from rescon.errors import GraphInputError
-
-    if token in by_str:
-        return by_str[token]
-    raise GraphInputError(f"{what}: unknown node {token!r}")
-
-
-def _read_init(path: str, by_str: dict[str, Any]) -> dict:
+def _read_init(path: str, match) -> dict:
     from rescon.errors import GraphInputError
 
     try:
@@ -141,7 +126,7 @@ def _read_init(path: str, by_str: dict[str, Any]) -> dict:
     for key, val in data.items():
         if isinstance(val, bool) or not isinstance(val, int | float):
             raise GraphInputError(f"--init {path}: value for node {key!r} is not a number")
-        out[_lookup(by_str, str(key), f"--init {path}")] = float(val)
+        out[match.find(key, f"--init {path}")] = float(val)
     return out
 
 
@@ -158,7 +143,9 @@ def run(args) -> int:
     if args.steps < 1:
         raise GraphInputError(f"--steps must be >= 1, got {args.steps}")
     net = load_graph(args)
-    by_str = _label_map(net.labels)
+    from rescon.io import LabelMatcher
+
+    match = LabelMatcher(net.labels)
 
     from rescon.consensus.engine import simulate
 
@@ -192,8 +179,8 @@ def run(args) -> int:
         allow = args.allow_any_adversaries or not worst.one_color
     else:
         tokens = [t.strip() for t in args.adversaries.split(",") if t.strip()]
-        adversaries = [_lookup(by_str, t, "--adversaries") for t in tokens]
-        init = _read_init(args.init, by_str) if args.init else None
+        adversaries = [match.find(t, "--adversaries") for t in tokens]
+        init = _read_init(args.init, match) if args.init else None
         attack = args.attack
         allow = args.allow_any_adversaries
 
