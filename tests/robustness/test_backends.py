@@ -11,6 +11,7 @@ from __future__ import annotations
 import sys
 
 import networkx as nx
+import numpy as np
 import pytest
 from brute3n import BruteGraph, brute_violates_labels
 from graph_strategies import colored_graphs
@@ -542,3 +543,84 @@ def test_closed_pairs_still_violate_and_are_closed(G, notion, r, s, seed):
             colors = {int(gd.colors[w]) for w in out}
             invalid = len(out) <= r - 1 and (notion is not Notion.COLORED_RS or len(colors) <= 1)
             assert not invalid
+
+
+@settings(max_examples=150, **SETTINGS)
+@given(colored_graphs(min_nodes=2, max_nodes=10), st.data())
+def test_first_failure_of_F_figures_is_the_smallest_breaking_F(G, data):
+    """first_failure for F_total (monotone thresholds, no scan) against the plain checker:
+    the smallest F whose (F+1, F+1) notion the pair breaks, INF when none up to n."""
+    from rescon.robustness._ip_common import INF, GraphData, first_failure
+
+    n = G.number_of_nodes()
+    labels = data.draw(st.lists(st.integers(0, 2), min_size=n, max_size=n))
+    lab = np.array(labels)
+    A, B = lab == 1, lab == 2
+    gd = GraphData.of(as_network(G))
+    bg = BruteGraph(G)
+    S1, S2 = [v for v in G if lab[v] == 1], [v for v in G if lab[v] == 2]
+    for fig, notion in (("classic_F", "classic_rs"), ("colored_F", "colored_rs")):
+        want = INF
+        if S1 and S2:
+            want = next(
+                (
+                    F
+                    for F in range(n + 1)
+                    if brute_violates_labels(bg, S1, S2, notion, F + 1, F + 1)
+                ),
+                INF,
+            )
+        assert first_failure(gd, (A, B), fig) == want, fig
+
+
+def _same_pairs(a, b):
+    key = lambda ps: sorted(np.concatenate([A, B]).tobytes() for A, B in ps)  # noqa: E731
+    return key(a) == key(b)
+
+
+def test_a_passed_deadline_skips_the_costly_pair_searches_but_keeps_the_cheap_ones():
+    """Past its deadline the heuristic phase still peels every partition (min-degree and
+    spectral bounds), but runs no tabu refinement and no intensification."""
+    import time
+
+    G = nx.random_regular_graph(6, 60, seed=2)
+    from rescon.robustness._ip_common import GraphData
+
+    gd = GraphData.of(as_network(G))
+    past = time.perf_counter() - 1.0
+    cheap = heuristic.candidate_pairs(gd, effort=0)
+    assert _same_pairs(heuristic.candidate_pairs(gd, effort=2, deadline=past), cheap)
+    full = heuristic.candidate_pairs(gd, effort=2)
+    assert len(full) > len(cheap)
+    late = heuristic.all_pairs(gd, effort=2, deadline=past)
+    assert len(late) >= len(cheap)
+    assert all(A.any() and B.any() and not (A & B).any() for A, B in late)
+
+
+@pytest.mark.parametrize("backend", [cpsat, milp, heuristic])
+def test_reports_give_their_heuristic_phase_a_share_of_the_time_limit(monkeypatch, backend):
+    """The pair search before the solver gets a deadline inside the time limit (none
+    without one), and the report runs on the clock that started before it."""
+    from rescon.robustness import _ip_common as ipc
+
+    seen = {}
+    real_pairs, real_build = heuristic.all_pairs, ipc.build_report
+
+    def pairs(gd, **kw):
+        seen["deadline"] = kw.get("deadline")
+        return real_pairs(gd, **kw)
+
+    def build(net, **kw):
+        seen["clock"] = kw.get("clock")
+        return real_build(net, **kw)
+
+    monkeypatch.setattr(heuristic, "all_pairs", pairs)
+    monkeypatch.setattr(backend, "build_report", build, raising=False)
+    monkeypatch.setattr(ipc, "build_report", build)
+    net = as_network(nx.random_regular_graph(4, 20, seed=1))
+    backend.report(net, time_limit=40.0)
+    clock = seen["clock"]
+    assert clock is not None and clock.deadline is not None
+    assert seen["deadline"] == clock.at(ipc.HEURISTIC_SHARE if backend is not heuristic else 1.0)
+    backend.report(net)
+    assert seen["deadline"] is None and seen["clock"].deadline is None

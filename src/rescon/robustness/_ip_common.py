@@ -175,19 +175,44 @@ def first_failure(gd: GraphData, pair: Pair, figure: str) -> int:
         return INF if (k >= 3).any() else int(d.max()) + 1
     if figure == "mono":
         return INF if (k >= 3).any() else 1
-    colored = figure == "colored_F"
-    inA = A[A | B]
-    col = gd.colors[A | B]
-    for F in range(0, gd.n + 1):
-        valid = (d >= F + 1) | (k >= 2) if colored else d >= F + 1
-        if valid[inA].all() or valid[~inA].all():
-            continue
-        if int(valid.sum()) > F:
-            continue
-        if colored and len(np.unique(col[valid])) >= 2:
-            continue
-        return F
-    return INF
+    return _first_failure_F(gd, A[A | B], d, k, gd.colors[A | B], figure == "colored_F")
+
+
+def _first_failure_F(
+    gd: GraphData, inA: np.ndarray, d: np.ndarray, k: np.ndarray, col: np.ndarray, colored: bool
+) -> int:
+    """Smallest F in 0..n at which the pair breaks (F+1, F+1) (``INF`` if none).
+
+    A node is valid at F when d >= F + 1 (or, colored, k >= 2); the valid set only shrinks
+    as F grows, so each condition of a violation (a side with an invalid node, each side;
+    at most F valid nodes; colored: valid nodes of one color) holds from some F on, and the
+    answer is the largest of those thresholds. O(n log n) instead of O(n^2) for a scan."""
+    fixed = (k >= 2) if colored else np.zeros(d.shape, dtype=bool)  # valid at every F
+    free = ~fixed
+    # a side gets an invalid node once F >= the smallest d of its nodes that can be invalid
+    sides = [int(d[free & inA].min()) if (free & inA).any() else INF]
+    sides.append(int(d[free & ~inA].min()) if (free & ~inA).any() else INF)
+    # at most F valid nodes: count(F) = #fixed + #{free: d >= F + 1} <= F
+    Fs = np.arange(gd.n + 1)
+    ds = np.sort(d[free])
+    count = int(fixed.sum()) + ds.size - np.searchsorted(ds, Fs + 1, side="left")
+    ok = np.flatnonzero(count <= Fs)
+    thresholds = [*sides, int(ok[0]) if ok.size else INF]
+    if colored:
+        # the valid nodes carry one color at most: color c is present at F while c is a
+        # fixed node's color or some free node of color c has d >= F + 1
+        fixed_cols = np.unique(col[fixed])
+        if fixed_cols.size >= 2:
+            return INF
+        top = np.full(gd.n_colors, -1, dtype=np.int64)
+        np.maximum.at(top, col[free], d[free])
+        top[fixed_cols] = -1
+        tops = np.sort(top[top >= 0])  # a free-only color is present while F < its top d
+        present = fixed_cols.size + tops.size - np.searchsorted(tops, Fs, side="right")
+        ok = np.flatnonzero(present <= 1)
+        thresholds.append(int(ok[0]) if ok.size else INF)
+    first = max(thresholds)
+    return first if first <= gd.n else INF
 
 
 def first_failure_s(gd: GraphData, pair: Pair, r: int) -> int:
@@ -582,6 +607,17 @@ class Clock:
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
 
+    def at(self, fraction: float) -> float | None:
+        """The moment ``fraction`` of the time limit is used up (``None`` without one): the
+        deadline of the heuristic phase that runs before the searches."""
+        if self.deadline is None:
+            return None
+        return self.t0 + fraction * (self.deadline - self.t0)
+
+
+#: share of a time limit that the heuristic pair search may take before the solver runs
+HEURISTIC_SHARE = 0.25
+
 
 def check_with_solver(
     net: Network,
@@ -604,7 +640,7 @@ def check_with_solver(
     from rescon.robustness.notions import check_params, parse_notion
     from rescon.robustness.results import CheckResult
 
-    t0 = time.perf_counter()
+    clock = Clock(time_limit)
     notion = parse_notion(notion)
     r, s = check_params(notion, r, s)
     gd = GraphData.of(net)
@@ -619,18 +655,18 @@ def check_with_solver(
             certificate=cert,
             proven=proven,
             method=method,
-            seconds=time.perf_counter() - t0,
+            seconds=clock.elapsed(),
         )
 
     if net.n < 2:
         return done(True, None, True)
-    pairs = heuristic.candidate_pairs(gd, effort=1)
+    pairs = heuristic.candidate_pairs(gd, effort=1, deadline=clock.at(HEURISTIC_SHARE))
     pair = heuristic.find_pair(gd, notion, r, s, pairs)
     if pair is not None:
         say(progress, method, "violating pair found by the heuristic")
         return done(False, pair, True)
-    left = None if time_limit is None else max(0.01, time_limit - (time.perf_counter() - t0))
-    status, pair = decide(gd, notion, r, s, left, pairs)
+    left = clock.left()
+    status, pair = decide(gd, notion, r, s, None if left is None else max(0.01, left), pairs)
     if status == VIOLATED:
         return done(False, pair, True)
     if status == HOLDS:
@@ -851,13 +887,16 @@ def build_report(
     progress: bool,
     mono_decide: Callable | None = None,
     intensify: Callable[[list[Pair], float | None], list[Pair]] | None = None,
+    clock: Clock | None = None,
 ) -> RobustnessReport:
     """Every figure of SPEC §2 from a decision oracle (``None``: heuristic bounds only).
 
     Conventions as :mod:`rescon.robustness.exact`: 0 = not even 1-robust, -1 = not even
     F = 0, ``value=None`` + proven = unbounded; figures left open are proven bounds.
+    ``clock``: the caller's, started before its heuristic phase (which then counts against
+    ``time_limit`` and in ``seconds``).
     """
-    clock = Clock(time_limit)
+    clock = Clock(time_limit) if clock is None else clock
     gd = GraphData.of(net)
     n = gd.n
     notes: list[str] = list(net.notes)
@@ -1018,10 +1057,12 @@ def single_figure(
     time_limit: float | None,
     progress: bool,
     intensify: Callable[[list[Pair], float | None], list[Pair]] | None = None,
+    clock: Clock | None = None,
 ) -> Figure:
     """One figure alone: ``"classic_r"``, ``"colored_r"``, ``"classic_F"`` or
-    ``"colored_F"`` (F_total), with only the cheap lower bounds (not the whole report)."""
-    clock = Clock(time_limit)
+    ``"colored_F"`` (F_total), with only the cheap lower bounds (not the whole report);
+    ``clock`` as in :func:`build_report`."""
+    clock = Clock(time_limit) if clock is None else clock
     gd = GraphData.of(net)
     if gd.n == 1:
         return Figure.exact(None)

@@ -199,8 +199,9 @@ def report(
     from rescon.robustness import heuristic
 
     _cp()
+    clock = ipc.Clock(time_limit)
     gd = ipc.GraphData.of(net)
-    pairs = heuristic.all_pairs(gd, effort=2, budget=0.0) if net.n >= 2 else []
+    pairs = heuristic.all_pairs(gd, effort=2, budget=0.0, deadline=clock.at(ipc.HEURISTIC_SHARE))
 
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl, hint, progress=False)
@@ -224,6 +225,7 @@ def report(
         progress=progress,
         mono_decide=mono,
         intensify=more,
+        clock=clock,
     )
 
 
@@ -233,18 +235,19 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     from rescon.robustness import heuristic
 
     _cp()
+    clock = ipc.Clock(time_limit)
     gd = ipc.GraphData.of(net)
     # cheap pairs first (peeled cuts, no tabu): when their bound is tight, a quick proof
     # ends the search; the tabu searches only run when that quick proof fails
     classic = name == "classic_r"
-    effort = 0 if classic else 2
-    pairs = (
-        heuristic.candidate_pairs(gd, effort=effort, budget=0.0, classic_only=classic)
-        if net.n >= 2
-        else []
+    pairs = heuristic.figure_pairs(
+        gd,
+        name,
+        effort=0 if classic else 2,
+        budget=0.0,
+        classic_only=classic,
+        deadline=clock.at(ipc.HEURISTIC_SHARE),
     )
-    if name.endswith("_F"):
-        pairs = pairs + heuristic.rs_pairs(gd, pairs, name == "colored_F")
 
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl, hint)
@@ -252,7 +255,9 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     @functools.cache
     def tabu_pairs() -> list:
         # the tabu-refined cuts: computed once, however often the search intensifies
-        return heuristic.candidate_pairs(gd, effort=2, budget=0.0, classic_only=classic)
+        return heuristic.candidate_pairs(
+            gd, effort=2, budget=0.0, classic_only=classic, deadline=clock.at(0.5)
+        )
 
     seeds = itertools.count()  # a repeated pair search starts afresh
 
@@ -274,4 +279,5 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
         time_limit=time_limit,
         progress=progress,
         intensify=more if name == "classic_r" else None,
+        clock=clock,
     )

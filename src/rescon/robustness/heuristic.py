@@ -35,6 +35,7 @@ import numpy as np
 from rescon import _interrupt
 from rescon.network import Network
 from rescon.robustness._ip_common import (
+    Clock,
     GraphData,
     Pair,
     PairPool,
@@ -51,10 +52,22 @@ __all__ = ["candidate_pairs", "check", "figure", "find_pair", "report"]
 _PEEL_CODE = {Notion.CLASSIC_R: 0, Notion.COLORED_R: 1, Notion.MONO: 2}
 
 
+#: work cap of one tabu refinement in _partitions, in node and edge visits (iterations
+#: times n + m); binding only past a few thousand nodes, where 20 n iterations of O(n + m)
+#: each made the pair search quadratic (about 11 s a call at n = 3000)
+_TABU_WORK = 10**8
+
+
 def _k():
     from rescon.robustness import _heuristic_kernels as k
 
     return k
+
+
+def _past(deadline: float | None) -> bool:
+    """Whether the heuristic phase must stop: its deadline (absolute ``perf_counter``
+    seconds) passed, or Ctrl-C was pressed under :func:`rescon._interrupt.graceful`."""
+    return _interrupt.requested() or (deadline is not None and time.perf_counter() >= deadline)
 
 
 def _sides(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -86,8 +99,11 @@ def _fiedler(gd: GraphData) -> np.ndarray:
     return vecs[:, 1]
 
 
-def _partitions(gd: GraphData, *, effort: int, seed: int) -> list[np.ndarray]:
-    """Two-sided partitions (side labels 1/2) worth peeling."""
+def _partitions(
+    gd: GraphData, *, effort: int, seed: int, deadline: float | None = None
+) -> list[np.ndarray]:
+    """Two-sided partitions (side labels 1/2) worth peeling (the tabu refinements stop at
+    ``deadline``)."""
     n = gd.n
     k = _k()
     parts: list[np.ndarray] = []
@@ -129,9 +145,11 @@ def _partitions(gd: GraphData, *, effort: int, seed: int) -> list[np.ndarray]:
             base = np.full(n, 2, dtype=np.int64)
             base[order[: n // 2]] = 1
             t_hi = int(np.median(gd.deg)) // 2 + 1
-            iters = 400 * effort + 20 * n
+            iters = min(400 * effort + 20 * n, max(200, _TABU_WORK // (n + len(gd.indices))))
             for t in range(t_hi, max(-1, t_hi - 4), -1):
                 for rep in range(effort):
+                    if _past(deadline):
+                        return parts
                     _, best = k.tabu_partition(
                         gd.indptr,
                         gd.indices,
@@ -159,9 +177,11 @@ def candidate_pairs(
     seed: int = 0,
     budget: float | None = None,
     classic_only: bool = False,
+    deadline: float | None = None,
 ) -> list[Pair]:
     """Pairs (S1, S2) from peeling many partitions, for every r-type notion and r (only
-    classic r with ``classic_only``).
+    classic r with ``classic_only``); whatever is found by ``deadline`` (absolute
+    ``perf_counter`` seconds) when one is given.
 
     For each partition and notion, a binary search over r finds the smallest r at which
     both peeled sides are non-empty (peeled sets grow with r). O(P (m + nC) log n) for P
@@ -184,7 +204,9 @@ def candidate_pairs(
     nc = max(1, gd.n_colors)
     colored = gd.n_colors > 1 and not classic_only
     codes = [0, 1, 3] if colored else [0]
-    for side in _partitions(gd, effort=effort, seed=seed):
+    # peeling is cheap (O(log n) peels of O(n + m) a partition): every partition is peeled
+    # even past the deadline, which only stops the tabu refinements and intensification
+    for side in _partitions(gd, effort=effort, seed=seed, deadline=deadline):
         keep(side)
         for code in codes:
             lo, hi = 1, gd.n + 1
@@ -205,6 +227,8 @@ def candidate_pairs(
     if effort >= 2:
         if budget is None:
             budget = budget_for(gd)
+        if deadline is not None:
+            budget = min(budget, deadline - time.perf_counter())
         for p in intensify_classic_r(gd, out, budget=budget, seed=seed):
             keep(_sides(*p))
     return out
@@ -232,7 +256,8 @@ def intensify_classic_r(
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     searches from the spectral bisection, perturbed best partitions and random labels, for
     at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves,
-    at most 2 * 10^7, take about 0.75 s at n = 200; the last one is shortened to fit). Each
+    at most 2 * 10^7, take about 0.75 s at n = 200; the last one is shortened to fit; a
+    tabu restart does at most 20,000 iterations and ``_TABU_WORK`` node and edge visits). Each
     success lowers b and continues, or with ``first`` ends the search (a caller with a
     prover tries the new bound first). Returns the new pairs.
     """
@@ -260,6 +285,8 @@ def intensify_classic_r(
     arep = 0
     moves_per_s = 0.0
     adj = (gd.indptr, gd.indices, gd.optr, gd.oidx)
+    # a tabu iteration scans every node and edge: cap the work of one restart
+    tabu_iters = min(20000, max(200, _TABU_WORK // (n + len(gd.indices))))
     while best_b >= 1 and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
@@ -285,10 +312,10 @@ def intensify_classic_r(
                 start[flip] = 3 - start[flip]
             rep += 1
             if rep % 2:
-                _, side = k.tabu_three(*adj, start, t, 20000, seed + rep, (4, 7, 12)[rep % 3])
+                _, side = k.tabu_three(*adj, start, t, tabu_iters, seed + rep, (4, 7, 12)[rep % 3])
             else:
                 start = np.where(start == 0, base, start)
-                _, side = k.tabu_partition(*adj, start, t, 20000, seed + rep, max(3, n // 15))
+                _, side = k.tabu_partition(*adj, start, t, tabu_iters, seed + rep, max(3, n // 15))
         ps = k.peel(*adj, gd.colors, nc, side, 0, t + 1)
         if (ps == 1).any() and (ps == 2).any():
             pair = _pair(ps)
@@ -304,12 +331,18 @@ def intensify_classic_r(
 
 
 def refine_rs(
-    gd: GraphData, pairs: list[Pair], colored: bool, F_hi: int, *, limit: int = 12
+    gd: GraphData,
+    pairs: list[Pair],
+    colored: bool,
+    F_hi: int,
+    *,
+    limit: int = 12,
+    deadline: float | None = None,
 ) -> list[Pair]:
     """Budgeted peels of the best pairs at (F+1, F+1) for F below ``F_hi``.
 
-    Walks F down from ``F_hi - 1`` while some pair still breaks (F+1, F+1). Returns the new
-    pairs found (each breaks its F).
+    Walks F down from ``F_hi - 1`` while some pair still breaks (F+1, F+1) and ``deadline``
+    has not passed. Returns the new pairs found (each breaks its F).
     """
     k = _k()
     fig = "colored_F" if colored else "classic_F"
@@ -318,7 +351,7 @@ def refine_rs(
     nc = max(1, gd.n_colors)
     colors = range(gd.n_colors) if colored else [0]
     F = F_hi - 1
-    while F >= 0:
+    while F >= 0 and not _past(deadline):
         hit = None
         for A, B in scored:
             side = _sides(A, B)
@@ -382,7 +415,9 @@ def find_pair(
     return None
 
 
-def anchor_pairs(gd: GraphData, colored: bool, *, limit: int = 24) -> list[Pair]:
+def anchor_pairs(
+    gd: GraphData, colored: bool, *, limit: int = 24, deadline: float | None = None
+) -> list[Pair]:
     """Pairs for (F+1, F+1) built around one invalid "anchor" node u.
 
     S2 = u plus the in-neighbours of u it must hide: classic, the ceil(deg/2) of them (u then
@@ -414,6 +449,8 @@ def anchor_pairs(gd: GraphData, colored: bool, *, limit: int = 24) -> list[Pair]
     cands.sort(key=lambda t: t[0])
     out: list[Pair] = []
     for F, u, T, c in cands[:limit]:
+        if _past(deadline) and out:
+            break
         side = np.ones(n, dtype=np.int64)
         side[u] = 2
         side[T] = 2
@@ -438,23 +475,52 @@ def anchor_pairs(gd: GraphData, colored: bool, *, limit: int = 24) -> list[Pair]
 
 
 def all_pairs(
-    gd: GraphData, *, effort: int = 2, seed: int = 0, budget: float | None = None
+    gd: GraphData,
+    *,
+    effort: int = 2,
+    seed: int = 0,
+    budget: float | None = None,
+    deadline: float | None = None,
 ) -> list[Pair]:
-    """Candidate pairs plus their budgeted (r, s) refinements (what ``report`` starts from)."""
-    pairs = candidate_pairs(gd, effort=effort, seed=seed, budget=budget)
+    """Candidate pairs plus their budgeted (r, s) refinements (what ``report`` starts from),
+    as far as ``deadline`` allows."""
+    pairs = candidate_pairs(gd, effort=effort, seed=seed, budget=budget, deadline=deadline)
     for colored in (False, True):
-        pairs = pairs + rs_pairs(gd, pairs, colored)
+        pairs = pairs + rs_pairs(gd, pairs, colored, deadline=deadline)
     return pairs
 
 
-def rs_pairs(gd: GraphData, pairs: list[Pair], colored: bool) -> list[Pair]:
+def figure_pairs(
+    gd: GraphData,
+    name: str,
+    *,
+    effort: int,
+    budget: float | None = None,
+    classic_only: bool = False,
+    deadline: float | None = None,
+) -> list[Pair]:
+    """The starting pairs of a one-figure search (``"classic_r"``, ``"colored_r"``,
+    ``"classic_F"``, ``"colored_F"``): candidates, plus the (r, s) ones for an F figure."""
+    if gd.n < 2:
+        return []
+    pairs = candidate_pairs(
+        gd, effort=effort, budget=budget, classic_only=classic_only, deadline=deadline
+    )
+    if name.endswith("_F"):
+        pairs = pairs + rs_pairs(gd, pairs, name == "colored_F", deadline=deadline)
+    return pairs
+
+
+def rs_pairs(
+    gd: GraphData, pairs: list[Pair], colored: bool, *, deadline: float | None = None
+) -> list[Pair]:
     """Pairs aimed at F_total (classic or with coloring): anchors and budgeted peels."""
     if gd.n < 2:
         return []
     fig = "colored_F" if colored else "classic_F"
-    extra = anchor_pairs(gd, colored)
+    extra = anchor_pairs(gd, colored, deadline=deadline)
     ff, _ = PairPool(gd, pairs + extra).best(fig)
-    return extra + refine_rs(gd, pairs + extra, colored, min(ff, gd.n + 1))
+    return extra + refine_rs(gd, pairs + extra, colored, min(ff, gd.n + 1), deadline=deadline)
 
 
 def check(
@@ -470,11 +536,13 @@ def check(
 
     Without a pair the answer is ``holds=None`` (unknown), never a claim of robustness.
     """
-    t0 = time.perf_counter()
+    clock = Clock(time_limit)
     notion = parse_notion(notion)
     r, s = check_params(notion, r, s)
     gd = GraphData.of(net)
-    pair = find_pair(gd, notion, r, s) if net.n >= 2 else None
+    pair = None
+    if net.n >= 2:
+        pair = find_pair(gd, notion, r, s, candidate_pairs(gd, deadline=clock.at(1.0)))
     if pair is None:
         return CheckResult(
             notion=notion,
@@ -484,7 +552,7 @@ def check(
             certificate=None,
             proven=net.n < 2,
             method="heuristic",
-            seconds=time.perf_counter() - t0,
+            seconds=clock.elapsed(),
         )
     cert = verify_pair(gd, pair, notion, r, s)
     return CheckResult(
@@ -495,7 +563,7 @@ def check(
         certificate=cert,
         proven=True,
         method="heuristic",
-        seconds=time.perf_counter() - t0,
+        seconds=clock.elapsed(),
     )
 
 
@@ -506,10 +574,17 @@ def report(
 
     A figure is ``proven`` only where the cheap lower bound meets the upper bound.
     """
+    clock = Clock(time_limit)
     gd = GraphData.of(net)
-    pairs = all_pairs(gd) if net.n >= 2 else []
+    pairs = all_pairs(gd, deadline=clock.at(1.0)) if net.n >= 2 else []
     return build_report(
-        net, method="heuristic", decide=None, pairs=pairs, time_limit=time_limit, progress=progress
+        net,
+        method="heuristic",
+        decide=None,
+        pairs=pairs,
+        time_limit=time_limit,
+        progress=progress,
+        clock=clock,
     )
 
 
@@ -518,10 +593,9 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
     ``"classic_F"``, ``"colored_F"``); proven only where a cheap lower bound meets it."""
     from rescon.robustness._ip_common import single_figure
 
+    clock = Clock(time_limit)
     gd = GraphData.of(net)
-    pairs = candidate_pairs(gd) if net.n >= 2 else []
-    if name.endswith("_F"):
-        pairs = pairs + rs_pairs(gd, pairs, name == "colored_F")
+    pairs = figure_pairs(gd, name, effort=2, deadline=clock.at(1.0))
     return single_figure(
         net,
         name,
@@ -530,4 +604,5 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
         pairs=pairs,
         time_limit=time_limit,
         progress=progress,
+        clock=clock,
     )

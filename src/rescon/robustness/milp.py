@@ -268,8 +268,9 @@ def report(
     from rescon.robustness import heuristic
 
     _scipy()
+    clock = ipc.Clock(time_limit)
     gd = ipc.GraphData.of(net)
-    pairs = heuristic.all_pairs(gd, effort=1) if net.n >= 2 else []
+    pairs = heuristic.all_pairs(gd, effort=1, deadline=clock.at(ipc.HEURISTIC_SHARE))
 
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl)
@@ -285,6 +286,7 @@ def report(
         time_limit=time_limit,
         progress=progress,
         mono_decide=mono,
+        clock=clock,
     )
 
 
@@ -296,14 +298,20 @@ def figure(
     from rescon.robustness import heuristic
 
     _scipy()
+    clock = ipc.Clock(time_limit)
     gd = ipc.GraphData.of(net)
-    pairs = heuristic.candidate_pairs(gd, effort=1) if net.n >= 2 else []
-    if name.endswith("_F"):
-        pairs = pairs + heuristic.rs_pairs(gd, pairs, name == "colored_F")
+    pairs = heuristic.figure_pairs(gd, name, effort=1, deadline=clock.at(ipc.HEURISTIC_SHARE))
 
     def dec(notion, r, s, tl, hint):
         return decide(gd, notion, r, s, tl)
 
     return ipc.single_figure(
-        net, name, method="milp", decide=dec, pairs=pairs, time_limit=time_limit, progress=progress
+        net,
+        name,
+        method="milp",
+        decide=dec,
+        pairs=pairs,
+        time_limit=time_limit,
+        progress=progress,
+        clock=clock,
     )
