@@ -171,3 +171,26 @@ def test_allow_any_adversaries_flag(capsys, graph_file):
         "--json",
     )
     assert code == 0 and json.loads(out)["adversaries"] == ["n0", "n2"]
+
+
+def test_worst_case_time_limit_is_passed_on_and_undecided_exits_3(
+    capsys, graph_file, monkeypatch
+):
+    """--time-limit bounds the robustness search behind worst-case; a search it leaves
+    undecided is exit 3 (as for `rescon robustness --check`), not a bad-input error."""
+    from rescon.consensus import worst_case
+    from rescon.errors import SolverError
+
+    seen = {}
+
+    def undecided(G, F, *, time_limit=None, **kw):
+        seen["time_limit"] = time_limit
+        raise SolverError("could not decide (2,2)-robustness (colored_rs) within the time limit")
+
+    monkeypatch.setattr(worst_case, "worst_case_attack", undecided)
+    argv = [graph_file, "--F", 1, "--adversaries", "worst-case", "--time-limit", 7.5]
+    code, out, err = run_cli(capsys, *argv)
+    assert (code, out, seen["time_limit"]) == (3, "", 7.5)
+    assert err.startswith("rescon simulate: undecided: could not decide (2,2)-robustness")
+    code, _, err = run_cli(capsys, graph_file, "--F", 1, "--time-limit", 0)
+    assert code == 2 and "--time-limit must be > 0 seconds" in err

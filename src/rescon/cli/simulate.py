@@ -9,9 +9,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from typing import Any
 
-from rescon.cli._common import add_graph_input_args, load_graph
+from rescon.cli._common import add_graph_input_args, check_time_limit_flag, load_graph
 
 EPILOG = """\
 examples:
@@ -95,6 +96,13 @@ def register(subparsers) -> None:
     )
     p.add_argument("--tol", type=float, default=1e-9, help="agreement tolerance (default: 1e-9)")
     p.add_argument(
+        "--time-limit",
+        type=float,
+        metavar="SEC",
+        help="seconds for the robustness search behind --adversaries worst-case (past the "
+        "exact engine's reach); undecided within it: exit 3",
+    )
+    p.add_argument(
         "--early-stop",
         action="store_true",
         help="stop once the spread is <= tol (trajectories are truncated)",
@@ -140,6 +148,7 @@ def run(args) -> int:
 
     if args.F < 0:
         raise GraphInputError(f"--F must be >= 0, got {args.F}")
+    check_time_limit_flag(args.time_limit)
     if args.steps < 1:
         raise GraphInputError(f"--steps must be >= 1, got {args.steps}")
     net = load_graph(args)
@@ -158,8 +167,17 @@ def run(args) -> int:
                 "--adversaries worst-case builds an F-total attack; use --model total"
             )
         from rescon.consensus.worst_case import worst_case_attack
+        from rescon.errors import SolverError
 
-        worst = worst_case_attack(net, args.F, algorithm=args.algorithm)
+        try:
+            worst = worst_case_attack(
+                net, args.F, algorithm=args.algorithm, time_limit=args.time_limit
+            )
+        except SolverError as exc:
+            if args.time_limit is None:
+                raise
+            print(f"rescon simulate: undecided: {exc}", file=sys.stderr)
+            return 3
         if worst is None:
             notion = "with coloring " if args.algorithm == "rcpc" else ""
             msg = (
