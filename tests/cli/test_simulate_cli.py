@@ -173,9 +173,7 @@ def test_allow_any_adversaries_flag(capsys, graph_file):
     assert code == 0 and json.loads(out)["adversaries"] == ["n0", "n2"]
 
 
-def test_worst_case_time_limit_is_passed_on_and_undecided_exits_3(
-    capsys, graph_file, monkeypatch
-):
+def test_worst_case_time_limit_is_passed_on_and_undecided_exits_3(capsys, graph_file, monkeypatch):
     """--time-limit bounds the robustness search behind worst-case; a search it leaves
     undecided is exit 3 (as for `rescon robustness --check`), not a bad-input error."""
     from rescon.consensus import worst_case

@@ -153,3 +153,31 @@ def test_heuristic_results_verified():
     assert not res.proven_optimal
     res2 = design_coloring(net, 3, "max:F_total", method="heuristic", seed=1, time_limit=20)
     assert not res2.proven_optimal or res2.figures["colored.F_total"] is None
+
+
+def test_heuristic_stops_when_no_new_coloring_is_left():
+    """With one color there is one coloring: the local search checks it once and gives up
+    (it used to re-check the same coloring until its round or time limit)."""
+    res = design_coloring(nx.cycle_graph(8), 1, "F_total=1", method="heuristic", seed=0)
+    assert res.feasible is None and res.iterations == 1
+    assert "not a proof" in res.reason
+
+
+def test_f_total_past_the_exact_engine_stops_at_its_deadline(monkeypatch):
+    """The design engine's F_total gives each check the time left before its deadline (none
+    left: 0); an undecided check ends it with the value proven so far, marked unproven."""
+    import time
+
+    from rescon.design import _engine
+
+    seen = []
+
+    def undecided(net, notion, r, s, *, time_limit=None):
+        seen.append(time_limit)
+        return None, None, False
+
+    monkeypatch.setattr(_engine, "check", undecided)
+    net = as_network(nx.random_regular_graph(6, 40, seed=1))
+    F, proven = _engine.f_total(net, colored=False, start=1, deadline=time.perf_counter() - 1)
+    assert (F, proven, seen) == (1, False, [0.0])
+    assert _engine.f_total(net, colored=False) == (-1, False) and seen[-1] is None

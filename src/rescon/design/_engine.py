@@ -7,6 +7,8 @@ goes through :func:`check` so the size dispatch lives in one place.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from rescon.network import Network
@@ -52,13 +54,17 @@ def check(
     return res.holds, None, bool(res.proven)
 
 
-def f_total(net: Network, *, colored: bool, start: int = -1) -> tuple[int | None, bool]:
+def f_total(
+    net: Network, *, colored: bool, start: int = -1, deadline: float | None = None
+) -> tuple[int | None, bool]:
     """Largest F with (F+1, F+1)-robustness (colored or classic); ``None`` = unbounded.
 
     ``start`` is a value known to hold (or -1). Returns ``(value, proven)``. Colored
     robustness at (n, n) implies it for every (r, s) (SPEC §2), so reaching F = n - 1 means
     unbounded; classic (r, s)-robustness fails for r > ceil(n/2) (K_n is the best case), so
-    the classic loop ends by itself.
+    the classic loop ends by itself. Past the exact engine each check gets the time left
+    before ``deadline`` (``perf_counter`` seconds); when it runs out the value is the largest
+    F proven so far, with ``proven`` False.
     """
     notion = Notion.COLORED_RS if colored else Notion.CLASSIC_RS
     F = max(start, -1)
@@ -66,7 +72,8 @@ def f_total(net: Network, *, colored: bool, start: int = -1) -> tuple[int | None
     while True:
         if colored and net.n <= F + 1:
             return None, proven_all
-        holds, _, proven = check(net, notion, F + 2, F + 2)
+        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        holds, _, proven = check(net, notion, F + 2, F + 2, time_limit=left)
         proven_all = proven_all and proven
         if not holds:
             return F, proven_all and holds is not None

@@ -402,7 +402,7 @@ class _Cegar:
 
 
 def _remaining(deadline: float | None) -> float | None:
-    return None if deadline is None else deadline - time.perf_counter()
+    return None if deadline is None else max(0.0, deadline - time.perf_counter())
 
 
 def _cegar(
@@ -581,9 +581,17 @@ def _heuristic(
     ev = _PairEval(prob, notion, r, s)
     col = init.copy() if init is not None else _random_coloring(prob, rng)
     its = 0
+    seen: set[bytes] = set()
     for _ in range(max_rounds):
         if deadline is not None and time.perf_counter() > deadline:
             break
+        # a coloring already checked fails again: restart at random instead, and stop when
+        # that is not new either (e.g. k = 1 or everything fixed: one coloring exists)
+        if col.tobytes() in seen:
+            col = _random_coloring(prob, rng)
+            if col.tobytes() in seen:
+                break
+        seen.add(col.tobytes())
         holds, pair, proven = _engine.check(
             prob.coloring_network(col), notion, r, s, time_limit=_remaining(deadline)
         )
@@ -623,7 +631,9 @@ def _cheap_infeasible(
     return None
 
 
-def _figures(prob: _Problem, cols: np.ndarray, target: Target | None) -> dict:
+def _figures(
+    prob: _Problem, cols: np.ndarray, target: Target | None, deadline: float | None = None
+) -> dict:
     net = prob.coloring_network(cols)
     fig: dict[str, Any] = {}
     if net.n <= _engine.exact_limit():
@@ -635,7 +645,10 @@ def _figures(prob: _Problem, cols: np.ndarray, target: Target | None) -> dict:
         fig.update({"colored.F_total": None, "colored.F_total_proven": False})
     if target is not None and not target.maximize:
         notion, r, s = target.params
-        holds, _, _ = _engine.check(net, notion, r, s, time_limit=30.0)
+        # the search's time limit covers this check too, give or take a second
+        left = _remaining(deadline)
+        tl = 30.0 if left is None else min(30.0, max(1.0, left))
+        holds, _, _ = _engine.check(net, notion, r, s, time_limit=tl)
         fig["target_met"] = holds
     fig["colors_used"] = int(len(np.unique(cols)))
     fig["largest_class"] = int(np.bincount(cols).max())
@@ -645,13 +658,25 @@ def _figures(prob: _Problem, cols: np.ndarray, target: Target | None) -> dict:
 
 
 def _result(
-    prob, cols, target, feasible, proven, bound, method, t0, its, reason=None, cert=None, notes=()
+    prob,
+    cols,
+    target,
+    feasible,
+    proven,
+    bound,
+    method,
+    t0,
+    its,
+    reason=None,
+    cert=None,
+    notes=(),
+    deadline=None,
 ) -> ColoringResult:
     lab = None if cols is None else prob.labelled(cols)
     return ColoringResult(
         lab,
         None if lab is None else prob.net.with_coloring(lab),
-        {} if cols is None else _figures(prob, cols, target),
+        {} if cols is None else _figures(prob, cols, target, deadline),
         feasible,
         proven,
         bound,
@@ -806,7 +831,18 @@ def design_coloring(
             its,
             "local search found no coloring meeting the target (not a proof)",
         )
-    return _result(prob, cols, tgt, True if proven else None, False, None, "heuristic", t0, its)
+    return _result(
+        prob,
+        cols,
+        tgt,
+        True if proven else None,
+        False,
+        None,
+        "heuristic",
+        t0,
+        its,
+        deadline=deadline,
+    )
 
 
 def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> ColoringResult:
@@ -824,7 +860,7 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
     best_F: int | None = -1
     best = starts[0]
     for c in starts:
-        F, _ = _engine.f_total(prob.coloring_network(c), colored=True)
+        F, _ = _engine.f_total(prob.coloring_network(c), colored=True, deadline=deadline)
         if F is None or (best_F is not None and best_F < F):
             best_F, best = F, c
         if best_F is None:
@@ -866,7 +902,9 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
             notes.append(f"stopped at F={F}: time limit or heuristic gave up")
             break
         best = cols
-        best_F, _ = _engine.f_total(prob.coloring_network(cols), colored=True, start=F)
+        best_F, _ = _engine.f_total(
+            prob.coloring_network(cols), colored=True, start=F, deadline=deadline
+        )
         level_of_best = F
     if (
         prob.cost is not None
@@ -928,6 +966,9 @@ def min_colors(
         left = _remaining(deadline)
         if left is not None and left <= 0:
             break
+        if left is not None:
+            # an undecided small k must not eat the time of the next ones
+            left /= min(3, max_k - k + 1)
         res = design_coloring(net, k, tgt, fixed=fixed, method=method, time_limit=left, seed=seed)
         last = res
         if res.feasible:
