@@ -17,6 +17,7 @@ from rescon.experiments import views
 from rescon.experiments.config import parse_config
 from rescon.experiments.sweep import plan_jobs, run_sweep
 from rescon.experiments.tasks import build_graph, derive_seed, run_job
+from rescon.network import as_network
 
 BASE = textwrap.dedent("""\
     name: small
@@ -374,3 +375,28 @@ def test_grid_size_and_keys_for_any_axes(ns, ks, colors, Fs, seeds):
     assert len({t.key for t in full}) == len(full)
     sub = cfg(ns[:1], ks[:1]).tasks()
     assert {t.key for t in sub} <= {t.key for t in full}
+
+
+def test_worst_case_search_left_undecided_sends_extremes_and_says_so(monkeypatch):
+    """With robustness.time_limit the worst-case search is bounded; undecided, the task
+    sends extremes and records attack_used = extremes-undecided (not an error row)."""
+    from rescon.errors import SolverError
+    from rescon.experiments import tasks
+
+    seen = {}
+
+    def undecided(net, F, *, algorithm, time_limit=None):
+        seen["time_limit"] = time_limit
+        raise SolverError("could not decide (3,3)-robustness (colored_rs) within the time limit")
+
+    monkeypatch.setattr("rescon.consensus.worst_case_attack", undecided)
+    net = as_network(nx.circulant_graph(12, [1, 2]), colors={v: v % 3 for v in range(12)})
+    args = dict(F=2, attack="worst_case", algorithm="rcpc", seed=1, simulation={"steps": 20})
+    row = tasks.simulate_task(net, time_limit=3.0, **args)
+    assert (row["attack_used"], row["n_adversaries"], seen["time_limit"]) == (
+        "extremes-undecided",
+        2,
+        3.0,
+    )
+    with pytest.raises(SolverError):
+        tasks.simulate_task(net, **args)

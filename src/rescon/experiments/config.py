@@ -25,7 +25,7 @@ means a one-value axis.
     algorithms: [wmsr, rcpc]
     robustness:                  # settings, not axes
       method: auto               # auto | exact | cpsat | milp | heuristic
-      time_limit: null           # seconds per figure, null = none
+      time_limit: null           # seconds per figure and per worst-case search, null = none
     simulation:
       steps: 200                 # rounds per run
       tol: 1.0e-6                # agreement: spread of normal values <= tol

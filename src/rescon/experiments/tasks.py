@@ -17,8 +17,9 @@ algorithm)`` (:class:`rescon.experiments.config.Task`) and becomes one database 
    classic for W-MSR); when the graph is robust enough that no such attack exists — or, for
    W-MSR, when it would need adversaries of several colors, which the paper's model forbids
    unless ``simulation.allow_any_adversaries`` is true — ``F`` nodes of one color class send
-   ``extremes``. ``attack_used`` records which: ``certificate``,
-   ``certificate-multicolor`` or ``extremes``. Any other attack spec is sent by ``F`` nodes
+   ``extremes``. The search for the certificate gets ``robustness.time_limit``; when it
+   leaves the question undecided, ``extremes`` is sent too. ``attack_used`` records which:
+   ``certificate``, ``certificate-multicolor``, ``extremes`` or ``extremes-undecided``. Any other attack spec is sent by ``F`` nodes
    drawn from one color class (uniformly among the classes of at least ``F`` nodes, else the
    whole largest class). Initial values are drawn from the simulation seed.
 
@@ -179,9 +180,17 @@ def graph_columns(net) -> dict[str, Any]:
 
 # ------------------------------------------------------------------------------ simulation
 def simulate_task(
-    net, *, F: int, attack: str, algorithm: str, seed: int, simulation: Mapping[str, Any]
+    net,
+    *,
+    F: int,
+    attack: str,
+    algorithm: str,
+    seed: int,
+    simulation: Mapping[str, Any],
+    time_limit: float | None = None,
 ) -> dict[str, Any]:
-    """Attack ``net`` and run ``algorithm``; the outcome columns."""
+    """Attack ``net`` and run ``algorithm``; the outcome columns. ``time_limit`` bounds the
+    robustness search behind ``worst_case``."""
     from rescon.consensus import simulate
 
     rng = np.random.default_rng(seed)
@@ -192,9 +201,19 @@ def simulate_task(
     adversaries: list = []
     if attack == "worst_case":
         from rescon.consensus import worst_case_attack
+        from rescon.errors import SolverError
 
-        wc = worst_case_attack(net, F, algorithm=algorithm) if F > 0 else None
-        if wc is not None and (wc.one_color or any_color):
+        wc = None
+        try:
+            if F > 0:
+                wc = worst_case_attack(net, F, algorithm=algorithm, time_limit=time_limit)
+        except SolverError:
+            if time_limit is None:
+                raise
+            used = "extremes-undecided"  # the search ran out of time: neither way proven
+        if used == "extremes-undecided":
+            sent = "extremes"
+        elif wc is not None and (wc.one_color or any_color):
             adversaries, init, sent = list(wc.adversaries), dict(wc.init), wc.attack
             used = "certificate" if wc.one_color else "certificate-multicolor"
         else:
@@ -339,6 +358,7 @@ def run_job(job: Mapping[str, Any]) -> list[dict[str, Any]]:
                     algorithm=task["algorithm"],
                     seed=sim_seed,
                     simulation=job["simulation"],
+                    time_limit=job["robustness"].get("time_limit"),
                 )
             )
             row["t_simulation"] = time.perf_counter() - ts
