@@ -155,3 +155,23 @@ def test_anneal_finds_planted_pair():
     )
     assert c == 0
     assert pair_violates_idx(gd, (side == 1, side == 2), Notion.CLASSIC_R, 2, 1)
+
+
+def test_fiedler_vector_of_a_large_graph_splits_its_two_halves():
+    """Past the dense size the Fiedler vector comes from LOBPCG (shift-invert factorisation
+    fills in on expanders): on two expanders joined by one edge its sign splits them."""
+    import networkx as nx
+
+    from rescon.network import as_network
+    from rescon.robustness._ip_common import GraphData
+    from rescon.robustness.heuristic import _fiedler
+
+    half = 900
+    G = nx.disjoint_union(
+        nx.random_regular_graph(6, half, seed=1), nx.random_regular_graph(6, half, seed=2)
+    )
+    G.add_edge(0, half)
+    f = _fiedler(GraphData.of(as_network(G)))
+    side = f > 0
+    assert len(set(side[:half].tolist())) == 1 and len(set(side[half:].tolist())) == 1
+    assert side[0] != side[half]

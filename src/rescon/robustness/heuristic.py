@@ -93,10 +93,18 @@ def _fiedler(gd: GraphData) -> np.ndarray:
     if n <= 1500:
         _, vecs = np.linalg.eigh(L.toarray())
         return vecs[:, 1] if n > 1 else np.zeros(n)
+    import warnings
+
     import scipy.sparse.linalg as sla
 
-    _, vecs = sla.eigsh(L.tocsc(), k=2, sigma=-1e-3, which="LM")
-    return vecs[:, 1]
+    # LOBPCG orthogonal to the constant vector: O(m) an iteration. Shift-invert eigsh
+    # factorises L, and random (expander) graphs have no small separators: its LU filled
+    # in for minutes at n = 20000; an approximate vector is all the sweep cuts need
+    start = np.random.default_rng(0).standard_normal((n, 1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "not converged" within maxiter: still a fine order
+        _, vecs = sla.lobpcg(L, start, Y=np.ones((n, 1)), largest=False, maxiter=300, tol=1e-5)
+    return vecs[:, 0]
 
 
 def _partitions(
