@@ -254,7 +254,8 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
 
     @functools.cache
     def tabu_pairs() -> list:
-        # the tabu-refined cuts: computed once, however often the search intensifies
+        # the tabu-refined cuts: computed once, however often the search intensifies; they
+        # run when the quick proof has failed, so they may take up to half the time limit
         return heuristic.candidate_pairs(
             gd, effort=2, budget=0.0, classic_only=classic, deadline=clock.at(0.5)
         )
