@@ -680,6 +680,11 @@ def say(progress: bool, method: str, msg: str) -> None:
         print(f"[rescon {method}] {msg}", file=sys.stderr, flush=True)
 
 
+def _say_pairs(progress: bool, method: str, pairs: Sequence[Pair], clock: Clock) -> None:
+    # on large graphs the heuristic phase alone can take a while: say what it gave
+    say(progress, method, f"{len(pairs)} pairs from the heuristics ({clock.elapsed():.2f} s)")
+
+
 _FIG_NOTION = {
     "classic_r": Notion.CLASSIC_R,
     "colored_r": Notion.COLORED_R,
@@ -897,6 +902,7 @@ def build_report(
     ``time_limit`` and in ``seconds``).
     """
     clock = Clock(time_limit) if clock is None else clock
+    _say_pairs(progress, method, pairs, clock)
     gd = GraphData.of(net)
     n = gd.n
     notes: list[str] = list(net.notes)
@@ -1063,6 +1069,7 @@ def single_figure(
     ``"colored_F"`` (F_total), with only the cheap lower bounds (not the whole report);
     ``clock`` as in :func:`build_report`."""
     clock = Clock(time_limit) if clock is None else clock
+    _say_pairs(progress, method, pairs, clock)
     gd = GraphData.of(net)
     if gd.n == 1:
         return Figure.exact(None)
