@@ -171,7 +171,8 @@ def test_time_limit_flag_must_be_positive(tmp_path, capsys, command, value):
     argv = [command, str(path), *extra.get(command, []), "--time-limit", value]
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
-    assert err == f"rescon {command}: error: --time-limit must be > 0 seconds, got {float(value):g}"
+    refusal = f"rescon {command}: error: --time-limit must be > 0 seconds, got {float(value):g}"
+    assert err == refusal
 
 
 def test_grow_bad_start(tmp_path, capsys):

@@ -191,4 +191,5 @@ def test_worst_case_time_limit_is_passed_on_and_undecided_exits_3(capsys, graph_
     assert (code, out, seen["time_limit"]) == (3, "", 7.5)
     assert err.startswith("rescon simulate: undecided: could not decide (2,2)-robustness")
     code, _, err = run_cli(capsys, graph_file, "--F", 1, "--time-limit", 0)
-    assert code == 2 and "--time-limit must be > 0 seconds" in err
+    refusal = "--time-limit must be > 0 seconds"
+    assert code == 2 and refusal in err
