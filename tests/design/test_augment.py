@@ -10,6 +10,7 @@ from design_brute import brute_holds
 from design_helpers import exhaustive_min
 
 from rescon.design import min_edge_augmentation
+from rescon.errors import GraphInputError
 from rescon.network import as_network
 from rescon.robustness.notions import Notion
 
@@ -150,3 +151,10 @@ def test_edges_versus_colors_fig4_style(edges, check_min):
     col = design_coloring(g, 3, "rs=4,4")
     assert col.feasible and col.network.n_edges == g.number_of_edges()
     assert brute_holds(col.network, Notion.COLORED_RS, 4, 4)
+
+
+def test_exact_past_the_exact_engine_names_the_alternative():
+    """method='exact' past the exact engine is refused up front (it ran unbounded solver
+    calls, one per round), naming the method to use instead."""
+    with pytest.raises(GraphInputError, match="method 'exact' needs n <= 30.*method='heuristic'"):
+        min_edge_augmentation(nx.cycle_graph(31), "r=2", method="exact")

@@ -277,7 +277,8 @@ def min_edge_augmentation(
     target : str or Target
         ``rs=R,S``, ``r=R`` or ``F_total=F`` (read as classic; ``mono`` is refused).
     method : {"auto", "exact", "heuristic"}
-        ``"auto"``: exact up to :data:`EXACT_AUGMENT_MAX_NODES` nodes.
+        ``"auto"``: exact up to :data:`EXACT_AUGMENT_MAX_NODES` nodes; ``"exact"`` takes at
+        most the exact engine's limit (30 nodes).
     time_limit : float, optional
         Seconds; an unfinished exact run falls back to the greedy answer, unproven.
 
@@ -310,6 +311,13 @@ def min_edge_augmentation(
     deadline = None if time_limit is None else t0 + time_limit
     if method == "auto":
         method = "exact" if net.n <= EXACT_AUGMENT_MAX_NODES else "heuristic"
+    if method == "exact" and net.n > _engine.exact_limit():
+        # every round of the exact search re-checks the augmented graph; past the exact
+        # engine that is an unbounded solver call per round on O(n^2) candidate edges
+        raise GraphInputError(
+            f"method 'exact' needs n <= {_engine.exact_limit()} (the exact engine), the graph "
+            f"has {net.n} nodes; use method='heuristic' (CLI: --method heuristic)"
+        )
     cands = _candidates(net)
 
     def done(added, feasible, proven, bound, meth, its, reason=None, cert=None, notes=()):
