@@ -158,3 +158,20 @@ def test_exact_past_the_exact_engine_names_the_alternative():
     calls, one per round), naming the method to use instead."""
     with pytest.raises(GraphInputError, match="method 'exact' needs n <= 30.*method='heuristic'"):
         min_edge_augmentation(nx.cycle_graph(31), "r=2", method="exact")
+
+
+def test_undecided_greedy_is_never_a_proven_minimum(monkeypatch, tmp_path, capsys):
+    """When the checks are left undecided the greedy answer is unverified: feasible None,
+    not a proven minimum (zero edges used to read as 'proven minimum: True'), CLI exit 1."""
+    from rescon.cli.main import main
+    from rescon.design import _engine
+    from rescon.io import write_graph
+
+    monkeypatch.setattr(_engine, "check", lambda *a, **k: (None, None, False))
+    G = nx.random_regular_graph(4, 32, seed=1)  # past the exact engine: greedy, solver checks
+    res = min_edge_augmentation(G, "r=2", time_limit=5)
+    assert (res.feasible, res.proven_optimal, res.k) == (None, False, 0)
+    path = tmp_path / "g.graphml"
+    write_graph(G, path)
+    assert main(["augment", str(path), "--target", "r=2", "--time-limit", "5"]) == 1
+    assert capsys.readouterr().out.startswith("undecided: the checks ran out of time")

@@ -55,10 +55,12 @@ def run(args) -> int:
     elif res.feasible is False:
         print(f"impossible: {res.reason}")
     else:
+        head = "add" if res.feasible else "undecided: the checks ran out of time; tried adding"
         print(
-            f"add {res.k} edge(s) ({res.method}; proven minimum: {res.proven_optimal}, "
+            f"{head} {res.k} edge(s) ({res.method}; proven minimum: {res.proven_optimal}, "
             f"{res.seconds:.2f} s)"
         )
         for u, v in res.added_edges:
             print(f"  {u} -- {v}")
-    return 0 if res.network is not None else 1
+    # an augmentation not proven to meet the target is not a success
+    return 0 if res.feasible else 1

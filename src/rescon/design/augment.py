@@ -280,7 +280,10 @@ def min_edge_augmentation(
         ``"auto"``: exact up to :data:`EXACT_AUGMENT_MAX_NODES` nodes; ``"exact"`` takes at
         most the exact engine's limit (30 nodes).
     time_limit : float, optional
-        Seconds; an unfinished exact run falls back to the greedy answer, unproven.
+        Seconds; an unfinished exact run falls back to the greedy answer, unproven. The
+        heuristic defaults to 60 s (past the exact engine each of its checks is a solver
+        call). An augmentation whose check was left undecided has ``feasible=None`` and is
+        never reported as a proven minimum.
 
     Returns
     -------
@@ -346,7 +349,7 @@ def min_edge_augmentation(
         holds, pair, _ = _engine.check(full, notion, r, s)
     else:
         holds, pair = r <= (net.n + 1) // 2, None
-    if not holds:
+    if holds is False:
         cert = None
         if pair is not None:
             cert = Certificate.from_labels(net.label_list(pair[0]), net.label_list(pair[1]))
@@ -361,8 +364,12 @@ def min_edge_augmentation(
             cert,
         )
     if method == "heuristic":
+        if deadline is None:
+            deadline = t0 + 60.0
         added, its, proven = _greedy(net, notion, r, s, deadline)
-        return done(added, True if proven else None, len(added) == 0, 0, "heuristic", its)
+        # zero edges is the minimum only when the graph is proven to meet the target as is
+        optimal = proven and len(added) == 0
+        return done(added, True if proven else None, optimal, 0, "heuristic", its)
     cg = _EdgeCegar(net, cands, notion, r, s)
     # cheap necessary pairs up front: each node or pair of nodes against the rest
     everyone = set(range(net.n))
@@ -393,7 +400,7 @@ def min_edge_augmentation(
             return done(
                 added,
                 True if proven else None,
-                len(added) <= cg.lower,
+                proven and len(added) <= cg.lower,
                 cg.lower,
                 "heuristic",
                 its + g_its,
