@@ -624,3 +624,35 @@ def test_reports_give_their_heuristic_phase_a_share_of_the_time_limit(monkeypatc
     assert seen["deadline"] == clock.at(ipc.HEURISTIC_SHARE if backend is not heuristic else 1.0)
     backend.report(net)
     assert seen["deadline"] is None and seen["clock"].deadline is None
+
+
+def test_a_classic_r_check_runs_the_pair_search_when_the_solver_does_not_decide(monkeypatch):
+    """A classic r check whose cheap pairs do not break r and whose solver does not decide
+    runs the reports' intensified pair search aimed at r: on :func:`two_halves`, starting
+    from the weak pair ({0}, V - {0}) only, it finds a pair breaking r = 2 (max r = 1)."""
+    import numpy as np
+
+    from rescon.robustness._ip_common import UNKNOWN, check_with_solver
+
+    G = two_halves()
+    A = np.zeros(60, dtype=bool)
+    A[0] = True
+    monkeypatch.setattr(heuristic, "candidate_pairs", lambda gd, **kw: [(A, ~A)])
+    calls = []
+
+    def undecided(gd, notion, r, s, seconds, hint):
+        calls.append(seconds)
+        return UNKNOWN, None
+
+    res = check_with_solver(
+        as_network(G),
+        "classic_r",
+        2,
+        None,
+        method="test",
+        decide=undecided,
+        time_limit=120.0,
+        progress=False,
+    )
+    assert (res.holds, res.proven, len(calls)) == (False, True, 1)  # only the quick proof ran
+    assert api.verify_certificate(G, res.certificate, "classic_r", 2, 1)

@@ -665,13 +665,32 @@ def check_with_solver(
     if pair is not None:
         say(progress, method, "violating pair found by the heuristic")
         return done(False, pair, True)
+
+    def solve(seconds: float | None) -> CheckResult | None:
+        status, pair = decide(gd, notion, r, s, seconds, pairs)
+        if status == VIOLATED:
+            return done(False, pair, True)
+        if status == HOLDS:
+            return done(True, None, True)
+        return None
+
+    if notion is Notion.CLASSIC_R and gd.n >= 4:
+        # as in the reports: a quick proof first, then the intensified pair search aimed at
+        # r (the solver rarely finds the pairs of large random graphs by itself), with half
+        # of what is left (its own budget without a limit)
+        left = clock.left()
+        quick = solve(PROBE_SECONDS if left is None else max(0.01, min(PROBE_SECONDS, left)))
+        if quick is not None:
+            return quick
+        left = clock.left()
+        budget = heuristic.budget_for(gd) if left is None else left / 2
+        for p in heuristic.intensify_classic_r(gd, pairs, budget=budget, down_to=r):
+            if pair_violates_idx(gd, p, notion, r, s):
+                say(progress, method, "violating pair found by the pair search")
+                return done(False, p, True)
     left = clock.left()
-    status, pair = decide(gd, notion, r, s, None if left is None else max(0.01, left), pairs)
-    if status == VIOLATED:
-        return done(False, pair, True)
-    if status == HOLDS:
-        return done(True, None, True)
-    return done(None, None, False)
+    last = solve(None if left is None else max(0.01, left))
+    return done(None, None, False) if last is None else last
 
 
 def say(progress: bool, method: str, msg: str) -> None:

@@ -256,9 +256,10 @@ def intensify_classic_r(
     budget: float = 3.0,
     seed: int = 0,
     first: bool = False,
+    down_to: int = 1,
 ) -> list[Pair]:
     """Tabu and annealing restarts aimed one below the best classic max-r bound of
-    ``pairs``.
+    ``pairs``, until a pair breaks r = ``down_to`` (or the budget ends).
 
     With the best pair breaking r = b + 1 (max d = b), look for a partition whose two sides
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
@@ -295,7 +296,7 @@ def intensify_classic_r(
     adj = (gd.indptr, gd.indices, gd.optr, gd.oidx)
     # a tabu iteration scans every node and edge: cap the work of one restart
     tabu_iters = min(20000, max(200, _TABU_WORK // (n + len(gd.indices))))
-    while best_b >= 1 and time.perf_counter() < t_end and not _interrupt.requested():
+    while best_b >= max(1, down_to) and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
         if annealing:
