@@ -631,7 +631,8 @@ def check_with_solver(
     progress: bool,
 ):
     """The ``check`` of an integer-programming backend: heuristic pairs first, then
-    ``decide(gd, notion, r, s, seconds_left, pairs)`` -> ``(status, pair)``.
+    ``decide(gd, notion, r, s, seconds_left, pairs)`` -> ``(status, pair)``; for classic r,
+    a quick decision, then the intensified pair search, then the decision with the rest.
 
     A "no" always carries a verified certificate; ``holds=None`` (``proven=False``) only
     when the solver stops on the time limit without a proof or a pair.
