@@ -275,8 +275,11 @@ def _check_memory(S: _Setup, n: int, d: int, adv: np.ndarray, byz: bool) -> None
     need = 8 * (S.steps + 1) * per_round
     have = _physical_memory()
     if have is not None and need > 0.8 * have:
-        hint = " or keep no trajectories (keep_trajectories=False; CLI: no --save/--plot)"
-        hint = hint if S.keep else ""
+        hint = (
+            " or keep no trajectories (keep_trajectories=False; CLI: no --save/--plot)"
+            if S.keep
+            else ""
+        )
         raise GraphInputError(
             f"steps={S.steps} needs about {need / 2**30:.1f} GiB for the run's per-round arrays, "
             f"more than this machine's {have / 2**30:.1f} GiB: use fewer steps{hint}"

@@ -14,7 +14,7 @@ import numpy as np
 from rescon.network import Network
 from rescon.robustness.notions import Notion
 
-__all__ = ["check", "exact_limit", "f_total"]
+__all__ = ["check", "exact_limit", "f_total", "remaining"]
 
 
 def exact_limit() -> int:
@@ -54,6 +54,12 @@ def check(
     return res.holds, None, bool(res.proven)
 
 
+def remaining(deadline: float | None) -> float | None:
+    """Seconds left before ``deadline`` (``perf_counter`` seconds), never negative;
+    ``None`` without a deadline."""
+    return None if deadline is None else max(0.0, deadline - time.perf_counter())
+
+
 def f_total(
     net: Network, *, colored: bool, start: int = -1, deadline: float | None = None
 ) -> tuple[int | None, bool]:
@@ -72,8 +78,7 @@ def f_total(
     while True:
         if colored and net.n <= F + 1:
             return None, proven_all
-        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
-        holds, _, proven = check(net, notion, F + 2, F + 2, time_limit=left)
+        holds, _, proven = check(net, notion, F + 2, F + 2, time_limit=remaining(deadline))
         proven_all = proven_all and proven
         if not holds:
             return F, proven_all and holds is not None

@@ -401,10 +401,6 @@ class _Cegar:
         return ("optimal" if status == cp.OPTIMAL else "feasible"), cols, bound
 
 
-def _remaining(deadline: float | None) -> float | None:
-    return None if deadline is None else max(0.0, deadline - time.perf_counter())
-
-
 def _cegar(
     prob: _Problem,
     notion: Notion,
@@ -425,7 +421,7 @@ def _cegar(
         cg.add_pair(S1, S2)
     its = 0
     while True:
-        status, cols, bound = cg.solve(_remaining(deadline), hint)
+        status, cols, bound = cg.solve(_engine.remaining(deadline), hint)
         if status == "infeasible":
             return "infeasible", None, True, None, its, cg.impossible
         if status == "unknown":
@@ -593,7 +589,7 @@ def _heuristic(
                 break
         seen.add(col.tobytes())
         holds, pair, proven = _engine.check(
-            prob.coloring_network(col), notion, r, s, time_limit=_remaining(deadline)
+            prob.coloring_network(col), notion, r, s, time_limit=_engine.remaining(deadline)
         )
         its += 1
         if holds:
@@ -646,7 +642,7 @@ def _figures(
     if target is not None and not target.maximize:
         notion, r, s = target.params
         # the search's time limit covers this check too, give or take a second
-        left = _remaining(deadline)
+        left = _engine.remaining(deadline)
         tl = 30.0 if left is None else min(30.0, max(1.0, left))
         holds, _, _ = _engine.check(net, notion, r, s, time_limit=tl)
         fig["target_met"] = holds
@@ -963,7 +959,7 @@ def min_colors(
         )
     deadline = None if time_limit is None else t0 + time_limit
     for k in range(start, max_k + 1):
-        left = _remaining(deadline)
+        left = _engine.remaining(deadline)
         if left is not None and left <= 0:
             break
         if left is not None:

@@ -19,9 +19,10 @@ algorithm)`` (:class:`rescon.experiments.config.Task`) and becomes one database 
    unless ``simulation.allow_any_adversaries`` is true — ``F`` nodes of one color class send
    ``extremes``. The search for the certificate gets ``robustness.time_limit``; when it
    leaves the question undecided, ``extremes`` is sent too. ``attack_used`` records which:
-   ``certificate``, ``certificate-multicolor``, ``extremes`` or ``extremes-undecided``. Any other attack spec is sent by ``F`` nodes
-   drawn from one color class (uniformly among the classes of at least ``F`` nodes, else the
-   whole largest class). Initial values are drawn from the simulation seed.
+   ``certificate``, ``certificate-multicolor``, ``extremes`` or ``extremes-undecided``.
+   Any other attack spec is sent by ``F`` nodes drawn from one color class (uniformly among
+   the classes of at least ``F`` nodes, else the whole largest class). Initial values are
+   drawn from the simulation seed.
 
 Seeds (SPEC: results must not depend on scheduling): every seed is derived from the sweep's
 root seed and the hash of the parameters that fix the stage, through
@@ -203,7 +204,7 @@ def simulate_task(
         from rescon.consensus import worst_case_attack
         from rescon.errors import SolverError
 
-        wc = None
+        wc, sent, used = None, "extremes", "extremes"
         try:
             if F > 0:
                 wc = worst_case_attack(net, F, algorithm=algorithm, time_limit=time_limit)
@@ -211,15 +212,11 @@ def simulate_task(
             if time_limit is None:
                 raise
             used = "extremes-undecided"  # the search ran out of time: neither way proven
-        if used == "extremes-undecided":
-            sent = "extremes"
-        elif wc is not None and (wc.one_color or any_color):
+        # otherwise extremes when there is no certificate (robust enough) or one that needs
+        # adversaries of several colors, which the paper's threat model forbids
+        if wc is not None and (wc.one_color or any_color):
             adversaries, init, sent = list(wc.adversaries), dict(wc.init), wc.attack
             used = "certificate" if wc.one_color else "certificate-multicolor"
-        else:
-            # no certificate (robust enough), or one that needs adversaries of several
-            # colors, which the paper's threat model forbids
-            sent = used = "extremes"
     if used not in ("certificate", "certificate-multicolor"):
         adversaries = _one_color_adversaries(net, F, rng)
     res = simulate(

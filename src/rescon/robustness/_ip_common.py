@@ -908,20 +908,18 @@ def build_report(
     method: str,
     decide: Decide | None,
     pairs: Sequence[Pair],
-    time_limit: float | None,
+    clock: Clock,
     progress: bool,
     mono_decide: Callable | None = None,
     intensify: Callable[[list[Pair], float | None], list[Pair]] | None = None,
-    clock: Clock | None = None,
 ) -> RobustnessReport:
     """Every figure of SPEC §2 from a decision oracle (``None``: heuristic bounds only).
 
     Conventions as :mod:`rescon.robustness.exact`: 0 = not even 1-robust, -1 = not even
     F = 0, ``value=None`` + proven = unbounded; figures left open are proven bounds.
-    ``clock``: the caller's, started before its heuristic phase (which then counts against
-    ``time_limit`` and in ``seconds``).
+    ``clock``: the caller's time limit, started before its heuristic phase (which then
+    counts against the limit and in ``seconds``).
     """
-    clock = Clock(time_limit) if clock is None else clock
     _say_pairs(progress, method, pairs, clock)
     gd = GraphData.of(net)
     n = gd.n
@@ -1080,15 +1078,13 @@ def single_figure(
     method: str,
     decide: Decide | None,
     pairs: Sequence[Pair],
-    time_limit: float | None,
+    clock: Clock,
     progress: bool,
     intensify: Callable[[list[Pair], float | None], list[Pair]] | None = None,
-    clock: Clock | None = None,
 ) -> Figure:
     """One figure alone: ``"classic_r"``, ``"colored_r"``, ``"classic_F"`` or
     ``"colored_F"`` (F_total), with only the cheap lower bounds (not the whole report);
     ``clock`` as in :func:`build_report`."""
-    clock = Clock(time_limit) if clock is None else clock
     _say_pairs(progress, method, pairs, clock)
     gd = GraphData.of(net)
     if gd.n == 1:

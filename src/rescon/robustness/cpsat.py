@@ -221,11 +221,10 @@ def report(
         method="cpsat",
         decide=dec,
         pairs=pairs,
-        time_limit=time_limit,
+        clock=clock,
         progress=progress,
         mono_decide=mono,
         intensify=more,
-        clock=clock,
     )
 
 
@@ -277,8 +276,7 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
         method="cpsat",
         decide=dec,
         pairs=pairs,
-        time_limit=time_limit,
+        clock=clock,
         progress=progress,
         intensify=more if name == "classic_r" else None,
-        clock=clock,
     )

@@ -64,6 +64,12 @@ def _k():
     return k
 
 
+def _tabu_iters(gd: GraphData, cap: int) -> int:
+    """Iterations of one tabu run: at most ``cap`` and :data:`_TABU_WORK` node and edge
+    visits (an iteration scans every node and edge)."""
+    return min(cap, max(200, _TABU_WORK // (gd.n + len(gd.indices))))
+
+
 def _past(deadline: float | None) -> bool:
     """Whether the heuristic phase must stop: its deadline (absolute ``perf_counter``
     seconds) passed, or Ctrl-C was pressed under :func:`rescon._interrupt.graceful`."""
@@ -153,7 +159,7 @@ def _partitions(
             base = np.full(n, 2, dtype=np.int64)
             base[order[: n // 2]] = 1
             t_hi = int(np.median(gd.deg)) // 2 + 1
-            iters = min(400 * effort + 20 * n, max(200, _TABU_WORK // (n + len(gd.indices))))
+            iters = _tabu_iters(gd, 400 * effort + 20 * n)
             for t in range(t_hi, max(-1, t_hi - 4), -1):
                 for rep in range(effort):
                     if _past(deadline):
@@ -294,8 +300,7 @@ def intensify_classic_r(
     arep = 0
     moves_per_s = 0.0
     adj = (gd.indptr, gd.indices, gd.optr, gd.oidx)
-    # a tabu iteration scans every node and edge: cap the work of one restart
-    tabu_iters = min(20000, max(200, _TABU_WORK // (n + len(gd.indices))))
+    tabu_iters = _tabu_iters(gd, 20000)
     while best_b >= max(1, down_to) and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
@@ -585,15 +590,14 @@ def report(
     """
     clock = Clock(time_limit)
     gd = GraphData.of(net)
-    pairs = all_pairs(gd, deadline=clock.at(1.0)) if net.n >= 2 else []
+    pairs = all_pairs(gd, deadline=clock.at(1.0))
     return build_report(
         net,
         method="heuristic",
         decide=None,
         pairs=pairs,
-        time_limit=time_limit,
-        progress=progress,
         clock=clock,
+        progress=progress,
     )
 
 
@@ -611,7 +615,6 @@ def figure(net: Network, name: str, *, time_limit: float | None = None, progress
         method="heuristic",
         decide=None,
         pairs=pairs,
-        time_limit=time_limit,
-        progress=progress,
         clock=clock,
+        progress=progress,
     )

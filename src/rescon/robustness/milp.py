@@ -283,10 +283,9 @@ def report(
         method="milp",
         decide=dec,
         pairs=pairs,
-        time_limit=time_limit,
+        clock=clock,
         progress=progress,
         mono_decide=mono,
-        clock=clock,
     )
 
 
@@ -311,7 +310,6 @@ def figure(
         method="milp",
         decide=dec,
         pairs=pairs,
-        time_limit=time_limit,
-        progress=progress,
         clock=clock,
+        progress=progress,
     )
