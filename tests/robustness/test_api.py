@@ -175,6 +175,16 @@ def test_backend_protocol_of_exact():
     )
 
 
+def test_certificate_order_follows_the_labels():
+    """Integer labels come out in numeric order (2, 10, 100), mixed label types by type
+    name and text, both independent of the order they were given in."""
+    cert = Certificate.from_labels([100, 2, 10], [11, 3])
+    assert cert.S1 == (2, 10, 100) and cert.S2 == (3, 11)
+    mixed = Certificate.from_labels(["b", 10, "a", 2], [(1, 2)])
+    assert mixed.S1 == (2, 10, "a", "b")
+    assert Certificate.from_labels([2, "a", 10, "b"], [(1, 2)]) == mixed
+
+
 def test_progress_reports_to_stderr(capsys):
     """progress=True prints the passes to stderr (nothing on stdout)."""
     api.robustness_report(nx.complete_graph(6), progress=True)

@@ -36,12 +36,23 @@ class Certificate:
 
     @classmethod
     def from_labels(cls, S1, S2) -> Certificate:
-        """Build with a deterministic order (by ``str`` of the labels, then the label)."""
+        """Build with a deterministic order: grouped by label type (by its name), each group
+        in its own order where it has one (integer labels read 2, 10, 100, not 10, 100, 2),
+        else by ``str``."""
 
-        def key(x):
-            return (str(type(x).__name__), str(x))
+        def natural(labels: list) -> list:
+            try:
+                return sorted(labels)
+            except TypeError:
+                return sorted(labels, key=str)
 
-        return cls(tuple(sorted(S1, key=key)), tuple(sorted(S2, key=key)))
+        def ordered(labels) -> tuple:
+            by_type: dict[str, list] = {}
+            for x in labels:
+                by_type.setdefault(type(x).__name__, []).append(x)
+            return tuple(x for name in sorted(by_type) for x in natural(by_type[name]))
+
+        return cls(ordered(S1), ordered(S2))
 
 
 @dataclass(frozen=True)
