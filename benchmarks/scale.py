@@ -19,8 +19,10 @@ Then the targets of issue 4: proven classic max r of random 10-regular graphs at
 200, and proven colored F_total (3 colors, average degree 16, Erdos-Renyi) at n = 200.
 Every value is re-checked: the certificate must violate at value + 1.
 
-Seconds are wall-clock on a possibly shared machine. Run ``python benchmarks/scale.py``
-(about 20-40 minutes with the default caps), or ``--quick`` (n = 20, 30, 50; short caps).
+``--target-cap SEC`` lets each target row run up to SEC seconds instead of stopping at its
+target, so that a miss reports the time the proof really takes. Seconds are wall-clock on a
+possibly shared machine. Run ``python benchmarks/scale.py`` (about 20-40 minutes with the
+default caps), or ``--quick`` (n = 20, 30, 50; short caps).
 """
 
 from __future__ import annotations
@@ -106,6 +108,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cap-baseline", type=float, default=None, help="seconds (default 60)")
     ap.add_argument("--cap", type=float, default=None, help="seconds per rescon figure (120)")
     ap.add_argument("--no-targets", action="store_true", help="skip the issue-4 target rows")
+    ap.add_argument(
+        "--target-cap",
+        type=float,
+        default=0.0,
+        help="seconds each target row may run (default: its target), so that a miss reports "
+        "the time the proof really takes (the n = 200 classic max r needed about 1400 here)",
+    )
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
 
@@ -183,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
                 rng = np.random.default_rng(args.seed)
                 nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
             net = as_network(G)
-            cap = max(cap_b, target)
+            cap = max(cap_b, target, args.target_cap)
             fig, t = _best(net, name, cap)
             ok = fig.proven and t <= target
             if not ok:

@@ -3,8 +3,9 @@
 The evidence behind the README's "the value is 4" for the random 10-regular graph on 200
 nodes (networkx seed 1), whose 4-robustness rescon cannot prove within 120 s: CaDiCaL
 1.9.5 answered UNSAT (no pair breaks r = 4, so the graph is 4-robust) in about 25 minutes
-on one core of the project machine. Needs python-sat (``pip install python-sat``), which is
-not a rescon dependency.
+on one core of the project machine (rescon's own CP-SAT model, one worker, proves the same
+in about 15 minutes: a second, independent proof). Needs python-sat (``pip install
+python-sat``), which is not a rescon dependency.
 
 The formula is satisfiable iff a pair (S1, S2) violates r-robustness: disjoint, non-empty,
 every node with at most t = r - 1 neighbours outside its own set. Redundant clauses, each
