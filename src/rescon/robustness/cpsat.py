@@ -116,7 +116,7 @@ def _budget(gd: ipc.GraphData, time_limit: float | None, left: float | None = No
     or up to a quarter of a generous time limit (at most 0.15 s per node, so small graphs
     go back to CP-SAT soon), never more than the ``left`` seconds of the time limit. On a
     random 10-regular graph with n = 200 the pair breaking r = 5 took the annealer 10-40 s
-    or more, where the proof of the next step is out of reach anyway."""
+    or more, where the proof of the next step takes about 15 minutes anyway."""
     from rescon.robustness import heuristic
 
     base = heuristic.budget_for(gd)
