@@ -176,8 +176,8 @@ def test_backend_protocol_of_exact():
 
 
 def test_certificate_order_follows_the_labels():
-    """Integer labels come out in numeric order (2, 10, 100), mixed label types by type
-    name and text, both independent of the order they were given in."""
+    """Integer labels come out in numeric order (2, 10, 100); mixed label types grouped by
+    type name, each group in its own order; both independent of the order given."""
     cert = Certificate.from_labels([100, 2, 10], [11, 3])
     assert cert.S1 == (2, 10, 100) and cert.S2 == (3, 11)
     mixed = Certificate.from_labels(["b", 10, "a", 2], [(1, 2)])
