@@ -233,6 +233,15 @@ def test_bad_time_limit_is_refused_by_every_front_door(bad):
             call()
 
 
+def test_numpy_time_limits_are_numbers():
+    """numpy scalars (from a config array or a computation) are time limits like any other."""
+    import numpy as np
+
+    G = nx.cycle_graph(5)
+    for tl in (np.int64(5), np.float32(2.5)):
+        assert api.is_robust(G, "classic_r", r=1, time_limit=tl).holds is True
+
+
 def test_import_is_light():
     """Importing rescon.robustness (and its api) neither imports numba nor compiles."""
     code = (

@@ -21,6 +21,7 @@ so that every certificate the engines return can be re-checked independently of 
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Hashable, Iterable
 from enum import Enum
 from typing import Any
@@ -95,7 +96,7 @@ def check_time_limit(time_limit: Any) -> float | None:
         return None
     if (
         isinstance(time_limit, bool)
-        or not isinstance(time_limit, int | float)
+        or not isinstance(time_limit, numbers.Real)  # numpy scalars too
         or not time_limit >= 0  # also refuses NaN
     ):
         raise GraphInputError(f"`time_limit` must be a number >= 0 (seconds), got {time_limit!r}")
