@@ -68,6 +68,9 @@ def small_db(tmp_path_factory):
             "give exactly one of 'avg_degree' or 'p'",
             5,
         ),
+        (BASE + "design: {method: foo}\n", "unknown design method 'foo'", 19),
+        (BASE.replace("n: 8", "n: 99999999999999999999"), "must be <= 10000000", 9),
+        (BASE.replace("seed: 7", "seed: 99999999999999999999"), "must be <= 92233", 2),
     ],
 )
 def test_config_errors_name_the_key_and_its_line(text, needle, line):
@@ -78,6 +81,15 @@ def test_config_errors_name_the_key_and_its_line(text, needle, line):
     assert needle in msg
     assert msg.startswith(f"cfg.yaml:{line}:"), msg
     assert "\n" not in msg
+
+
+def test_config_design_methods_are_design_coloring_s():
+    """The config's list of design methods (kept apart so the config stays light) is the
+    one design_coloring accepts."""
+    from rescon.design import coloring
+    from rescon.experiments.config import DESIGN_METHODS
+
+    assert DESIGN_METHODS == coloring._METHODS
 
 
 def test_config_error_lists_the_valid_choices():

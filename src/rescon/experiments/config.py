@@ -88,6 +88,12 @@ FAMILY_REQUIRED: dict[str, tuple[str, ...]] = {
     "barabasi_albert": ("m",),
 }
 STRATEGIES = ("random", "proper", "designed")
+#: the methods of :func:`rescon.design.design_coloring` (not imported: this module is light)
+DESIGN_METHODS = ("auto", "exact", "heuristic")
+#: integers of a config are stored as SQLite / numpy int64
+INT_MAX = 2**63 - 1
+#: largest graph a sweep builds (larger ones are far beyond any figure's reach anyway)
+MAX_NODES = 10_000_000
 ALGORITHMS = ("wmsr", "rcpc")
 ROBUSTNESS_METHODS = ("auto", "exact", "cpsat", "milp", "heuristic")
 MODELS = ("total", "local")
@@ -406,8 +412,9 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
     if not isinstance(des["target"], str):
         raise doc.error(("design", "target"), "must be a target string such as 'max:F_total'")
     _target(doc, ("design", "target"), des["target"])
-    if not isinstance(des["method"], str):
-        raise doc.error(("design", "method"), "must be a string")
+    des["method"] = _choice(
+        doc, ("design", "method"), des["method"], DESIGN_METHODS, "design method"
+    )
     des["time_limit"] = _time_limit(doc, ("design", "time_limit"), des["time_limit"])
 
     return SweepConfig(
@@ -449,11 +456,15 @@ def _axis(doc: _Doc, path: tuple, value: Any, check) -> tuple:
     return out
 
 
-def _int(doc: _Doc, path: tuple, value: Any, *, minimum: int | None = None) -> int:
+def _int(
+    doc: _Doc, path: tuple, value: Any, *, minimum: int | None = None, maximum: int = INT_MAX
+) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise doc.error(path, f"must be an integer, got {value!r}")
     if minimum is not None and value < minimum:
         raise doc.error(path, f"must be >= {minimum}, got {value}")
+    if value > maximum:
+        raise doc.error(path, f"must be <= {maximum}, got {value}")
     return int(value)
 
 
@@ -518,7 +529,9 @@ def _graph_spec(doc: _Doc, path: tuple, raw: Any) -> GraphSpec:
     _unknown_keys(doc, path, raw, ("family", "n", *allowed))
     if "n" not in raw:
         raise doc.error(path, f"missing key 'n' for family {family!r}")
-    n = _axis(doc, (*path, "n"), raw["n"], lambda p, v: _int(doc, p, v, minimum=2))
+    n = _axis(
+        doc, (*path, "n"), raw["n"], lambda p, v: _int(doc, p, v, minimum=2, maximum=MAX_NODES)
+    )
     given = [k for k in allowed if k in raw]
     need = FAMILY_REQUIRED[family]
     chosen = [k for k in given if k in need]

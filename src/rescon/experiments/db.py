@@ -244,7 +244,12 @@ def _create(path: Path, meta: Mapping[str, str]) -> None:
     tmp = path.with_name(f".{path.name}.creating-{os.getpid()}")
     for suffix in ("", "-journal", "-wal", "-shm"):
         Path(f"{tmp}{suffix}").unlink(missing_ok=True)
-    con = sqlite3.connect(tmp)
+    try:
+        con = sqlite3.connect(tmp)
+        con.execute("PRAGMA user_version")  # sqlite opens lazily: fail here, not half-way
+    except sqlite3.Error as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise DatabaseError(f"{path}: cannot create the results database ({exc})") from None
     try:
         cols = ",\n  ".join(f"{name} {typ}" for name, typ in COLUMNS)
         with con:
@@ -347,7 +352,13 @@ class ResultsDB:
                 "schema_version": str(SCHEMA_VERSION),
                 "created": f"{time.time():.3f}",
             }
-            path.parent.mkdir(parents=True, exist_ok=True)
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise DatabaseError(
+                    f"{path}: cannot create the results database (folder {str(path.parent)!r}: "
+                    f"{exc.strerror or exc})"
+                ) from None
             _create(path, full)
             found = probe(path)
         con = sqlite3.connect(path, timeout=30)
