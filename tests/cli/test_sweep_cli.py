@@ -166,3 +166,44 @@ def test_plot_errors_lists_failed_tasks(tmp_path, capsys):
     cap = capsys.readouterr()
     assert "no proper coloring with 2 colors" in cap.out
     assert "4 failed task(s)" in cap.err
+
+
+def test_plot_text_x_column_draws_categories(cfg, tmp_path, capsys):
+    """A text x column (algorithm) is drawn as categories, not refused as non-numeric."""
+    assert _sweep(cfg) == 0
+    db = cfg.with_suffix(".sqlite")
+    out = tmp_path / "alg.png"
+    code = main(["plot", str(db), "--x", "algorithm", "--y", "agreement_rate", "--out", str(out)])
+    assert code == 0
+    assert out.read_bytes().startswith(b"\x89PNG")
+    assert "rcpc" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--bins", "1000000000"], "`bins` must be an integer in 1..1000"),
+        (["--out", "fig.xyz"], "unknown figure format 'xyz'"),
+        (["--out", "."], "unknown figure format '(no extension)'"),
+    ],
+)
+def test_plot_bad_bins_or_figure_path_is_one_line_exit_2(cfg, capsys, extra, message):
+    """Absurd --bins and an --out matplotlib would rename (no or unknown extension) are
+    refused with one line, and no figure is written."""
+    assert _sweep(cfg) == 0
+    db = cfg.with_suffix(".sqlite")
+    capsys.readouterr()
+    assert main(["plot", str(db), "--x", "k", "--y", "agreement_rate", *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err
+    assert not list(cfg.parent.glob("*.png"))
+
+
+def test_sweep_db_that_cannot_be_created_is_one_line_exit_2(cfg, tmp_path, capsys):
+    """A --db under a regular file (no directory there) is a one-line error, not a
+    traceback from sqlite."""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert _sweep(cfg, "--db", str(blocker / "r.sqlite")) == 2
+    err = capsys.readouterr().err.strip()
+    assert "cannot create the results database" in err and "\n" not in err

@@ -87,6 +87,10 @@ def run(args: argparse.Namespace) -> int:
         raise GraphInputError("rescon plot needs --x and --y (or --errors)")
     if args.bins is not None and args.bins < 1:
         raise GraphInputError(f"--bins must be >= 1, got {args.bins}")
+    from rescon.plotting import check_figure_path
+
+    out = Path(args.out) if args.out else _default_out(Path(args.db), args.x, args.y)
+    check_figure_path(out, "--out")
     df = views.load_results(args.db)
     if df.empty:
         raise GraphInputError(f"{args.db}: no finished task without error to plot")
@@ -97,7 +101,6 @@ def run(args: argparse.Namespace) -> int:
 
     from rescon.plotting.sweeps import plot_tables, save_figure
 
-    out = Path(args.out) if args.out else _default_out(Path(args.db), args.x, args.y)
     fig = plot_tables(tables, args.x, args.y, args.by, title=args.title)
     save_figure(fig, out)
     if args.json:

@@ -43,6 +43,9 @@ __all__ = [
     "tolerance_vs_density",
 ]
 
+#: most bins a numeric x may be cut into (more only draws noise, and costs memory)
+MAX_BINS = 1000
+
 _BOOL = ("coloring_proven", "mono", "figures_proven", "agreement", "safety_held")
 _FIGS = (
     "classic_r",
@@ -218,6 +221,8 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         raise GraphInputError(f"y column {y!r} is not numeric (it holds {values.dtype})")
     if df.empty:
         raise GraphInputError("no rows to aggregate (check the filters and the error column)")
+    if bins is not None and (isinstance(bins, bool) or not 1 <= bins <= MAX_BINS):
+        raise GraphInputError(f"`bins` must be an integer in 1..{MAX_BINS}, got {bins!r}")
     work = pd.DataFrame({"_y": values.astype(float)})
     xs = df[x]
     if (

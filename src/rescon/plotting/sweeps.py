@@ -8,10 +8,11 @@ with its standard error as error bars.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from rescon.plotting import save_figure
 
 __all__ = ["plot_table", "plot_tables", "save_figure"]
 
@@ -27,6 +28,13 @@ _LABELS = {
     "measured_density": "edge density",
     "colors": "colors",
 }
+
+
+def _numeric(col) -> bool:
+    """Whether a table column plots as numbers (bools count as 0/1)."""
+    import pandas as pd
+
+    return bool(pd.api.types.is_numeric_dtype(col.dtype) or pd.api.types.is_bool_dtype(col.dtype))
 
 
 def _figure(width: float, height: float, ncols: int = 1):
@@ -53,20 +61,33 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
     groups: list[tuple[Any, Any]] = (
         list(table.groupby(by, sort=True)) if by is not None else [(None, table)]
     )
+    # a text x (algorithm, attack, strategy) is drawn at positions 0, 1, ... in sorted order
+    categories = None
+    if not _numeric(table[x]):
+        categories = sorted({str(v) for v in table[x]})
+        where = {c: i for i, c in enumerate(categories)}
     for value, part in groups:
         part = part.sort_values(x)
         label = None if by is None else f"{by} = {value}"
+        xs_part = (
+            part[x].to_numpy(dtype=float)
+            if categories is None
+            else np.array([where[str(v)] for v in part[x]], dtype=float)
+        )
         ax.errorbar(
-            part[x].to_numpy(dtype=float),
+            xs_part,
             part[y].to_numpy(dtype=float),
             yerr=part[f"{y}_sem"].to_numpy(dtype=float),
             marker="o",
             capsize=3,
             label=label,
         )
-    xs = np.unique(table[x].to_numpy(dtype=float))
-    if 0 < xs.size <= 15 and np.all(xs == np.round(xs)):
-        ax.set_xticks(xs)  # integer grid values (k, F, colors): no 2.5 ticks
+    if categories is not None:
+        ax.set_xticks(np.arange(len(categories)), categories)
+    else:
+        xs = np.unique(table[x].to_numpy(dtype=float))
+        if 0 < xs.size <= 15 and np.all(xs == np.round(xs)):
+            ax.set_xticks(xs)  # integer grid values (k, F, colors): no 2.5 ticks
     ax.set_xlabel(_LABELS.get(x, x))
     ax.set_ylabel(_LABELS.get(y, y))
     if y.endswith("_rate"):
@@ -90,10 +111,3 @@ def plot_tables(
         fig.suptitle(title)
     fig.tight_layout()
     return fig
-
-
-def save_figure(fig, path: str | Path, *, dpi: int = 120) -> Path:
-    """Write ``fig`` to ``path`` (format by extension)."""
-    path = Path(path)
-    fig.savefig(path, dpi=dpi)
-    return path
