@@ -193,3 +193,44 @@ def test_worst_case_time_limit_is_passed_on_and_undecided_exits_3(capsys, graph_
     code, _, err = run_cli(capsys, graph_file, "--F", 1, "--time-limit", 0)
     refusal = "--time-limit must be > 0 seconds"
     assert code == 2 and refusal in err
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "message"),
+    [
+        ("--plot", "run.xyz", "--plot 'run.xyz': unknown figure format 'xyz'"),
+        ("--plot", "run", "unknown figure format '(no extension)'"),
+        ("--save", "no-dir/t.csv", "directory 'no-dir' does not exist"),
+    ],
+)
+def test_bad_output_paths_fail_before_the_run(
+    capsys, graph_file, tmp_path, monkeypatch, flag, value, message
+):
+    """A figure path matplotlib would rename, or a CSV into a missing folder, is one line
+    (exit 2) before the simulation, and neither output is written."""
+    monkeypatch.chdir(tmp_path)
+    save = tmp_path / "t.csv"
+    extra = [flag, value] if flag == "--plot" else [flag, value, "--plot", "ok.png"]
+    if flag == "--plot":
+        extra += ["--save", str(save)]
+    code, _, err = run_cli(capsys, graph_file, "--F", 1, "--adversaries", "n0", *extra)
+    assert code == 2
+    assert message in err and err.count("\n") == 1
+    assert not save.exists() and not (tmp_path / "ok.png").exists()
+    assert not (tmp_path / "run.png").exists()
+
+
+def test_random_attack_with_an_infinite_width_is_refused(capsys, graph_file):
+    """uniform(-1e308, 1e308) overflows in numpy: refused up front with one line."""
+    code, _, err = run_cli(
+        capsys,
+        graph_file,
+        "--F",
+        1,
+        "--adversaries",
+        "n0",
+        "--attack",
+        "random:low=-1e308,high=1e308",
+    )
+    assert code == 2
+    assert "high - low must be finite" in err

@@ -151,6 +151,14 @@ def run(args) -> int:
     check_time_limit_flag(args.time_limit)
     if args.steps < 1:
         raise GraphInputError(f"--steps must be >= 1, got {args.steps}")
+    from rescon.io import check_output_path
+    from rescon.plotting import check_figure_path
+
+    # before the run, so that a bad path costs nothing and writes nothing
+    if args.save:
+        check_output_path(args.save, "--save")
+    if args.plot:
+        check_figure_path(args.plot, "--plot")
     net = load_graph(args)
     from rescon.io import LabelMatcher
 
@@ -223,8 +231,10 @@ def run(args) -> int:
     if args.save:
         result.to_csv(args.save)
     if args.plot:
+        from rescon.plotting import save_figure
+
         ax = result.plot()
-        ax.figure.savefig(args.plot, dpi=120, bbox_inches="tight")
+        save_figure(ax.figure, args.plot, tight=True)
     if args.json:
         out = result.to_dict()
         if worst is not None:

@@ -274,6 +274,11 @@ class RandomAttack(Attack):
     def __init__(self, low: float = -1.0, high: float = 1.0):
         if not high >= low:
             raise GraphInputError(f"random attack: needs low <= high, got low={low}, high={high}")
+        if not np.isfinite(float(high) - float(low)):
+            # numpy draws low + (high - low) * u, which needs a finite width
+            raise GraphInputError(
+                f"random attack: high - low must be finite, got low={low}, high={high}"
+            )
         self.low, self.high = float(low), float(high)
 
     def values(self, t, ctx):

@@ -106,7 +106,10 @@ def check_threat_model(
     """
     if allow_any_adversaries or adv.size == 0:
         return
-    hint = " (pass allow_any_adversaries=True to run outside the threat model)"
+    hint = (
+        " (pass allow_any_adversaries=True, CLI --allow-any-adversaries, to run outside the "
+        "threat model)"
+    )
     cols = net.colors[adv]
     if np.any(cols != cols[0]):
         other = int(adv[np.nonzero(cols != cols[0])[0][0]])
