@@ -170,3 +170,13 @@ def test_csr_matches_networkx_and_round_trips(n, directed, data):
     assert edge_set(h) == edge_set(g)
     assert nx.utils.graphs_equal(as_network(h).to_networkx(), h)
     assert dict(h.nodes(data="color")) == dict(g.nodes(data="color"))
+
+
+def test_boolean_colors_stay_apart_from_numbers():
+    """True == 1 in Python, but a color true is not the color 1 (JSON colors files keep
+    both types); 1 and 1.0 are the same number and the same color."""
+    g = nx.path_graph(4)
+    nx.set_node_attributes(g, {0: 1, 1: True, 2: 1.0, 3: "1"}, "color")
+    net = as_network(g)
+    assert net.n_colors == 3
+    assert net.coloring()[1] is True

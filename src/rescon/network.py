@@ -233,10 +233,11 @@ def _encode_colors(values: list, labels: tuple) -> tuple[np.ndarray, tuple]:
         if _is_missing(v):
             raise GraphInputError(f"node {labels[i]!r} has color {v!r}, a missing value")
         try:
-            out[i] = ids.setdefault(v, len(ids))
+            # True == 1 in Python: key booleans apart so that they stay colors of their own
+            out[i] = ids.setdefault((isinstance(v, bool | np.bool_), v), len(ids))
         except TypeError:
             raise GraphInputError(f"color {v!r} is not hashable") from None
-    return out, tuple(ids)
+    return out, tuple(v for _, v in ids)
 
 
 def as_network(

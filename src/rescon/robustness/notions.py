@@ -97,7 +97,7 @@ def check_time_limit(time_limit: Any) -> float | None:
     if (
         isinstance(time_limit, bool)
         or not isinstance(time_limit, numbers.Real)  # numpy scalars too
-        or not time_limit >= 0  # also refuses NaN
+        or not float(time_limit) >= 0  # also refuses NaN
     ):
         raise GraphInputError(f"`time_limit` must be a number >= 0 (seconds), got {time_limit!r}")
     return float(time_limit)
