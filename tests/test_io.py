@@ -523,12 +523,13 @@ def test_write_into_a_missing_folder_names_the_file_asked_for(tmp_path):
 
 
 def test_cli_write_into_a_missing_folder_is_one_line_exit_2(tmp_path, capsys):
+    """A missing output folder is caught before the growth runs: one line naming it."""
     from rescon.cli.main import main
 
     out = tmp_path / "no-such-dir" / "g.graphml"
     assert main(["grow", "--target", "rs=2,2", "--nodes", "9", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == f"rescon grow: error: {out}: No such file or directory"
+    assert err == (f"rescon grow: error: --out '{out}': directory '{out.parent}' does not exist")
 
 
 def test_written_file_has_normal_permissions(tmp_path):
@@ -586,3 +587,59 @@ def test_csv_edgelist_first_edge_named_like_a_header_survives(tmp_path):
     g = nx.Graph([("source", "target"), ("target", "x")])
     write_graph(g, tmp_path / "g.csv")
     assert read_graph(tmp_path / "g.csv").n_edges == 2
+
+
+def test_format_csv_splits_on_commas_whatever_the_extension(tmp_path):
+    """--format csv (fmt="csv") reads comma-separated lines even without a .csv name,
+    instead of taking each line as one node called 'a,b'."""
+    p = tmp_path / "t.dat"
+    p.write_text("source,target\na,b\nb,c\nc,a\n")
+    net = read_graph(p, fmt="csv")
+    assert net.n == 3 and net.n_edges == 3
+    write_graph(net, tmp_path / "w.dat", fmt="csv")
+    assert "a,b" in (tmp_path / "w.dat").read_text()
+
+
+def test_graphml_under_an_unknown_extension_reads_back(tmp_path):
+    """write_graph writes GraphML when the extension is unknown; read_graph reads it back
+    by its XML content (other unknown files stay an error naming the extension)."""
+    write_graph(colored_graph(), tmp_path / "g.xyz")
+    assert same_network(colored_graph(), read_graph(tmp_path / "g.xyz"))
+    (tmp_path / "h.xyz").write_text("a b\n")
+    with pytest.raises(GraphInputError, match="cannot tell the graph format"):
+        read_graph(tmp_path / "h.xyz")
+
+
+def test_json_nan_id_is_refused(tmp_path):
+    """NaN != NaN, so a NaN id would split into several nodes: refused, naming the node."""
+    p = tmp_path / "g.json"
+    p.write_text('{"nodes": [{"id": NaN}, {"id": 2}], "edges": [{"source": NaN, "target": 2}]}')
+    with pytest.raises(GraphInputError, match="node #0 has the id nan"):
+        read_graph(p)
+
+
+def test_undeclared_and_repeated_nodes_are_noted(tmp_path):
+    """GraphML and node-link JSON edges to undeclared nodes, and nodes declared twice, are
+    accepted (as networkx does) but said in the notes."""
+    gml = tmp_path / "g.graphml"
+    gml.write_text(
+        f'<?xml version="1.0"?><graphml {GRAPHML_NS}><graph edgedefault="undirected">'
+        '<node id="a"/><node id="a"/><node id="b"/><edge source="a" target="c"/>'
+        '<edge source="a" target="b"/></graph></graphml>'
+    )
+    notes = " ".join(read_graph(gml).notes)
+    assert "1 node id(s) declared more than once" in notes
+    assert "1 edge endpoint(s) not declared as nodes, added (e.g. 'c')" in notes
+    js = tmp_path / "g.json"
+    js.write_text('{"nodes": [{"id": 1}], "edges": [{"source": 1, "target": 2}]}')
+    assert "not declared as nodes, added (e.g. 2)" in " ".join(read_graph(js).notes)
+
+
+def test_atomic_write_onto_a_directory_names_it(tmp_path):
+    """Writing onto a directory names that path, not the temporary file beside it."""
+    d = tmp_path / "out"
+    d.mkdir()
+    with pytest.raises(IsADirectoryError) as info:
+        write_graph(colored_graph(), d)
+    assert info.value.filename == str(d)
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]

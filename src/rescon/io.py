@@ -49,8 +49,10 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import errno
 import io as _io
 import json
+import math
 import os
 import re
 import tempfile
@@ -61,7 +63,16 @@ from typing import Any
 
 from rescon.errors import GraphInputError
 
-__all__ = ["FORMATS", "atomic_write", "read_colors", "read_graph", "write_colors", "write_graph"]
+__all__ = [
+    "FORMATS",
+    "atomic_write",
+    "check_output_path",
+    "output_format",
+    "read_colors",
+    "read_graph",
+    "write_colors",
+    "write_graph",
+]
 
 #: format name -> file extensions recognised for it (first one = canonical).
 FORMATS: dict[str, tuple[str, ...]] = {
@@ -106,6 +117,22 @@ def _resolve_format(path: Path, fmt: str | None) -> str:
         f"{path}: cannot tell the graph format from the extension {suffix or '(none)'!r}; "
         f"valid formats: {_fmt_list()} (or pass fmt= / --format)"
     )
+
+
+def _looks_like_xml(path: Path) -> bool:
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(512)
+    except OSError:
+        return False
+    return head.lstrip(b"\xef\xbb\xbf \t\r\n").startswith(b"<")
+
+
+def _is_csv(path: Path, fmt: str | None) -> bool:
+    """Comma-separated edge list: ``fmt="csv"``, or a ``.csv`` file with no other ``fmt``."""
+    if fmt is not None:
+        return str(fmt).lower() == "csv"
+    return path.suffix.lower() == ".csv"
 
 
 def _read_bytes(path: Path, what: str) -> bytes:
@@ -164,7 +191,34 @@ def _read_graphml(data: bytes, path: Path):
         raise GraphInputError(f"{path}: invalid GraphML: {exc}") from None
     if not graphs:
         raise GraphInputError(f"{path}: no <graph> element in the GraphML file")
-    return graphs[0], (["read the first of several graphs in the file"] if len(graphs) > 1 else [])
+    first = root.find(f"{{{reader.NS_GRAPHML}}}graph")
+    ids = (
+        [] if first is None else [nd.get("id") for nd in first.iter(f"{{{reader.NS_GRAPHML}}}node")]
+    )
+    notes = _declaration_notes(graphs[0], ids)
+    if len(graphs) > 1:
+        notes.append("read the first of several graphs in the file")
+    return graphs[0], notes
+
+
+def _declaration_notes(g, ids: list) -> list[str]:
+    """Notes on nodes declared twice, or used by an edge without a declaration (the
+    readers accept both, as networkx does; the output should still say so)."""
+    notes = []
+    seen: set = set()
+    twice = []
+    for i in ids:
+        if i in seen:
+            twice.append(i)
+        seen.add(i)
+    if twice:
+        notes.append(f"{len(twice)} node id(s) declared more than once, merged (e.g. {twice[0]!r})")
+    extra = [v for v in g.nodes if v not in seen]
+    if extra:
+        notes.append(
+            f"{len(extra)} edge endpoint(s) not declared as nodes, added (e.g. {extra[0]!r})"
+        )
+    return notes
 
 
 def _read_gml(text: str, path: Path):
@@ -222,6 +276,9 @@ def _read_json(text: str, path: Path):
         if not isinstance(nd, dict) or "id" not in nd:
             # networkx would number such nodes silently; labels must come from the file
             raise GraphInputError(f"{path}: node #{i} of the node-link JSON has no 'id'")
+        if isinstance(nd["id"], float) and math.isnan(nd["id"]):
+            # NaN != NaN: every mention of it would be a different node
+            raise GraphInputError(f"{path}: node #{i} has the id {nd['id']}, not a usable label")
     edges_key = "links" if "links" in data and "edges" not in data else "edges"
     data.setdefault(edges_key, [])
     try:
@@ -238,7 +295,8 @@ def _read_json(text: str, path: Path):
         g = nx.node_link_graph(data, edges=edges_key)
     except (KeyError, TypeError, ValueError, AttributeError, nx.NetworkXError) as exc:
         raise GraphInputError(f"{path}: invalid node-link JSON: {exc!r}") from None
-    return g, []
+    ids = [nd["id"] for nd in data["nodes"]]
+    return g, _declaration_notes(g, ids)
 
 
 def _read_edgelist(text: str, path: Path, *, directed: bool | None, csv_style: bool):
@@ -465,7 +523,13 @@ def read_graph(
     from rescon.network import as_network
 
     p = Path(path)
-    kind = _resolve_format(p, fmt)
+    try:
+        kind = _resolve_format(p, fmt)
+    except GraphInputError:
+        # write_graph writes GraphML under an unknown extension: read such files back
+        if fmt is not None or not _looks_like_xml(p):
+            raise
+        kind = "graphml"
     data = _read_bytes(p, "graph file")
     if kind == "graphml":
         g, notes = _read_graphml(data, p)
@@ -476,9 +540,7 @@ def read_graph(
         elif kind == "json":
             g, notes = _read_json(text, p)
         else:
-            g, notes = _read_edgelist(
-                text, p, directed=directed, csv_style=p.suffix.lower() == ".csv"
-            )
+            g, notes = _read_edgelist(text, p, directed=directed, csv_style=_is_csv(p, fmt))
     if kind != "edgelist" and directed is not None and directed != g.is_directed():
         if directed:
             g = g.to_directed()
@@ -510,11 +572,36 @@ def read_graph(
 
 
 # ---------------------------------------------------------------------------- writers
+def check_output_path(path: str | os.PathLike, what: str = "output file") -> None:
+    """A one-line error unless a file can be created at ``path``: not a directory, and its
+    parent directory exists."""
+    p = Path(path)
+    if p.is_dir():
+        raise GraphInputError(f"{what} {str(p)!r} is a directory, not a file")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise GraphInputError(f"{what} {str(p)!r}: directory {str(parent)!r} does not exist")
+
+
+def output_format(path: str | os.PathLike, fmt: str | None = None) -> str:
+    """The format :func:`write_graph` writes ``path`` in: ``fmt``, else from the extension,
+    GraphML when the extension is unknown or absent."""
+    p = Path(path)
+    if fmt is not None:
+        return _resolve_format(p, fmt)
+    try:
+        return _resolve_format(p, None)
+    except GraphInputError:
+        return "graphml"
+
+
 def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
     """Write ``payload`` to ``path`` through a temporary file and ``os.replace``, so that a
     crash never leaves a half-written file; the result gets the mode a plain ``open()``
-    would give it."""
+    would give it. A directory at ``path`` is an error naming ``path``."""
     path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", str(path))
     directory = path.parent if str(path.parent) else Path(".")
     try:
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
@@ -579,13 +666,7 @@ def write_graph(
 
     net = as_network(graph, color_attr=color_attr)
     p = Path(path)
-    if fmt is None:
-        try:
-            kind = _resolve_format(p, None)
-        except GraphInputError:
-            kind = "graphml"
-    else:
-        kind = _resolve_format(p, fmt)
+    kind = output_format(p, fmt)
     if kind != "json":
         # these formats store labels as text: two labels printing alike would merge
         seen: dict[str, Any] = {}
@@ -623,7 +704,7 @@ def write_graph(
         except TypeError as exc:
             raise GraphInputError(f"{p}: cannot write node-link JSON: {exc}") from None
     else:
-        sep = "," if p.suffix.lower() == ".csv" else " "
+        sep = "," if _is_csv(p, fmt) else " "
         buf = _io.StringIO()
         buf.write(f"# rescon: directed={'true' if net.directed else 'false'}\n")
         if sep == ",":

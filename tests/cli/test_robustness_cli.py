@@ -466,3 +466,28 @@ def test_method_and_time_limit_reach_the_api(monkeypatch, capsys):
     )
     assert seen["method"] == "heuristic" and seen["time_limit"] == 2.5
     assert seen["notion"] == "colored_r"
+
+
+def test_check_json_carries_the_reading_notes(tmp_path, capsys):
+    """--check --json reports what reading the file dropped, as the report does."""
+    path = tmp_path / "g.txt"
+    path.write_text("a b\nb a\na a\nb c\n")
+    code, out, _ = run_cli(capsys, path, "--check", "r", "--r", "1", "--json")
+    assert code == 0
+    notes = " ".join(json.loads(out)["notes"])
+    assert "self-loop" in notes and "duplicate" in notes
+
+
+def test_json_is_strict_for_non_finite_labels(tmp_path, capsys):
+    """A node labelled inf (node-link JSON allows it) prints as text: the output parses
+    under a strict JSON reader."""
+    path = tmp_path / "g.json"
+    path.write_text('{"nodes": [{"id": Infinity}, {"id": 2}], "edges": []}')
+    code, out, _ = run_cli(capsys, path, "--json")
+    assert code == 0
+
+    def refuse(token):
+        raise ValueError(token)
+
+    data = json.loads(out, parse_constant=refuse)
+    assert "inf" in json.dumps(data)

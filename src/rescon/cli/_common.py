@@ -8,6 +8,7 @@ heavy, since every ``rescon.cli.<name>`` module imports it at module level.
 from __future__ import annotations
 
 import json
+import math
 import sys
 from typing import Any
 
@@ -65,10 +66,38 @@ def check_time_limit_flag(value: float | None) -> None:
         raise GraphInputError(f"--time-limit must be > 0 seconds, got {value:g}")
 
 
+def check_graph_out(path: str | None, *, colored: bool) -> None:
+    """Fail before any work when ``--out`` cannot take the result: a directory, a missing
+    parent directory, or an edge list for a colored result (edge lists hold no colors, and
+    for ``design`` the coloring *is* the result)."""
+    if not path:
+        return
+    from rescon.errors import GraphInputError
+    from rescon.io import check_output_path, output_format
+
+    check_output_path(path, "--out")
+    if colored and output_format(path) == "edgelist":
+        raise GraphInputError(
+            f"--out {path!r}: an edge list cannot hold the node colors; use .graphml, .gml or .json"
+        )
+
+
+def _strict(obj: Any) -> Any:
+    # NaN and infinities are not JSON (Python would print NaN / Infinity, which strict
+    # parsers refuse); they only occur as labels read from files, so they print as text
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return str(obj)
+    if isinstance(obj, dict):
+        return {(_strict(k) if isinstance(k, float) else k): _strict(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_strict(v) for v in obj]
+    return obj
+
+
 def print_json(obj: Any) -> None:
-    """One JSON object on one stdout line."""
+    """One strict JSON object on one stdout line."""
     # labels may be non-JSON types (tuples print as lists); anything else as str
-    json.dump(obj, sys.stdout, default=str)
+    json.dump(_strict(obj), sys.stdout, default=str, allow_nan=False)
     sys.stdout.write("\n")
 
 
@@ -82,6 +111,7 @@ def write_result_graph(res, args) -> dict[str, Any]:
     if written:
         from rescon.io import write_graph
 
+        check_graph_out(args.out, colored=res.network.n_colors > 1)
         write_graph(res.network, args.out)
     out = res.to_dict()
     out["out"] = args.out if written else None

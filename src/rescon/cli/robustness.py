@@ -160,7 +160,12 @@ def run(args) -> int:
             progress=progress,
         )
     if args.json:
-        print_json(res.to_dict())
+        out = res.to_dict()
+        # what reading the file dropped (self-loops, duplicates, weights), as in the report
+        out["notes"] = [*net.notes, *out.get("notes", [])]
+        if stopped.interrupted:
+            out["notes"].append("interrupted (Ctrl-C)")
+        print_json(out)
     else:
         print(format_check(res, source=args.file, notes=net.notes, interrupted=stopped.interrupted))
     if res.holds is None:
