@@ -215,3 +215,110 @@ def test_augment_json(tmp_path, capsys):
     assert _json(capsys)["holds"] is True
     assert main(["augment", str(path), "--target", "r=4", "--json"]) == 1
     assert _json(capsys)["feasible"] is False
+
+
+@pytest.mark.parametrize("cmd", ["design", "grow"])
+def test_colored_result_to_an_edge_list_is_refused_before_the_work(wheel, tmp_path, capsys, cmd):
+    """An edge list cannot hold the coloring, which is the result of design and grow:
+    refused with one line (exit 2) before any search, and no file is written."""
+    out = tmp_path / "c.txt"
+    if cmd == "design":
+        argv = ["design", str(wheel), "--colors", "2", "--target", "F_total=1"]
+    else:
+        argv = ["grow", "--target", "rs=2,2", "--nodes", "9"]
+    assert main([*argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "an edge list cannot hold the node colors" in err and "\n" not in err
+    assert not out.exists()
+
+
+def test_grow_classic_to_an_edge_list_still_works(tmp_path):
+    """A classic growth has one color: an edge list loses nothing and is allowed."""
+    out = tmp_path / "g.txt"
+    assert main(["grow", "--classic", "--target", "rs=2,2", "--nodes", "9", "--out", str(out)]) == 0
+    assert read_graph(out).n == 9
+
+
+def test_grow_from_its_own_graphml_output(tmp_path, capsys):
+    """A grown GraphML file (string ids) is a valid --start: the new nodes get labels that
+    do not print like the start's, so the result can be written and read back."""
+    seed = tmp_path / "seed.graphml"
+    out = tmp_path / "g.graphml"
+    assert (
+        main(["grow", "--target", "rs=2,2", "--rule", "iii", "--nodes", "8", "--out", str(seed)])
+        == 0
+    )
+    assert (
+        main(
+            ["grow", "--target", "rs=2,2", "--rule", "iii", "--nodes", "20"]
+            + ["--start", str(seed), "--out", str(out), "--json"]
+        )
+        == 0
+    )
+    capsys.readouterr()
+    net = read_graph(out)
+    assert net.n == 20
+    assert set(read_graph(seed).labels) < set(net.labels)
+    assert main(["robustness", str(out), "--check", "rs", "--r", "2", "--s", "2"]) == 0
+
+
+def test_design_fixed_csv_and_keys_match_the_graph(tmp_path, capsys):
+    """--fixed colors from a CSV are text; they name the palette colors rather than adding
+    a second "0" next to 0, and keys match int node labels of a node-link JSON graph."""
+    g = nx.cycle_graph(6)
+    path = tmp_path / "g.json"
+    from rescon.io import write_graph
+
+    write_graph(g, path)
+    fixed = tmp_path / "fixed.csv"
+    fixed.write_text("0,0\n1,1\n")
+    out = tmp_path / "c.json"
+    code = main(
+        ["design", str(path), "--colors", "3", "--target", "r=1", "--fixed", str(fixed)]
+        + ["--out", str(out), "--json"]
+    )
+    assert code == 0
+    res = _json(capsys)
+    colors = dict((v, c) for v, c in res["coloring"])
+    assert colors[0] == "0" and colors[1] == "1"
+    assert {type(c) for c in colors.values()} == {str}
+    assert read_graph(out).n_colors <= 3
+
+
+def test_design_fixed_unknown_node_names_the_file(wheel, tmp_path, capsys):
+    """A --fixed key that is no node is one line naming the file and the key."""
+    fixed = tmp_path / "fixed.json"
+    fixed.write_text('{"nope": "a"}')
+    argv = ["design", str(wheel), "--colors", "2", "--target", "F_total=1", "--fixed", str(fixed)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"--fixed file '{fixed}'" in err and "'nope'" in err
+
+
+def test_design_more_colors_than_nodes_uses_at_most_n(wheel, capsys):
+    """Unnamed colors are interchangeable, so k beyond n is capped at n instead of
+    building a model over k colors per node."""
+    code = main(["design", str(wheel), "--colors", "100000", "--target", "F_total=1", "--json"])
+    assert code == 0
+    res = _json(capsys)
+    assert res["k"] == 7 and res["feasible"] is True
+
+
+@pytest.mark.parametrize("cmd", ["design", "grow"])
+def test_negative_seed_is_one_line_exit_2(wheel, capsys, cmd):
+    """A negative --seed is refused like simulate's, not a numpy traceback."""
+    if cmd == "design":
+        argv = ["design", str(wheel), "--colors", "2", "--target", "F_total=1"]
+    else:
+        argv = ["grow", "--target", "rs=2,2", "--nodes", "9", "--out", "unused.graphml"]
+    assert main([*argv, "--seed", "-1"]) == 2
+    assert "`seed` must be None, a non-negative integer" in capsys.readouterr().err
+
+
+def test_augment_single_node_needs_no_edge(tmp_path, capsys):
+    """One node has no pair of disjoint sets, so it meets every target with 0 edges."""
+    path = tmp_path / "one.txt"
+    path.write_text("a\n")
+    assert main(["augment", str(path), "--target", "rs=3,3", "--json"]) == 0
+    res = _json(capsys)
+    assert res["k"] == 0 and res["proven_optimal"] is True

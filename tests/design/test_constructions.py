@@ -149,3 +149,24 @@ def test_theorem5_conditions_reported():
     assert str(c.guarantee) == "mono" and c.verify() is True
     for u, v in nx.complete_graph(7).edges:
         assert c.network.color_of(u) != c.network.color_of(v)
+
+
+def test_mixed_growth_starts_from_the_smallest_seed_any_rule_allows():
+    """rs=2,2 with 3 colors: rule iii starts from K3 (three colors), so mixed growth does
+    not take rule i's K7; a too-small n then blames the seed, not a --start graph."""
+    con = grow_rs_colored(2, 2, 6, rule="mixed", n_colors=3, seed=1)
+    assert con.network.n == 6
+    assert con.notes[0].startswith("seed: K3 ")
+    with pytest.raises(GraphInputError, match="smaller than the seed graph"):
+        grow_rs_colored(3, 3, 2, rule="mixed", n_colors=3, seed=1)
+
+
+def test_growth_from_string_labels_keeps_label_types():
+    """A start graph with string ids (as GraphML gives) grows string ids and colors that
+    do not print like the start's, so the result writes to GraphML."""
+    g = nx.complete_graph(["0", "1", "2"])
+    nx.set_node_attributes(g, {"0": "0", "1": "1", "2": "2"}, "color")
+    con = grow_rs_colored(2, 2, 10, rule="iii", n_colors=4, start=g, seed=3)
+    labels = con.network.labels
+    assert all(isinstance(v, str) for v in labels) and len({str(v) for v in labels}) == 10
+    assert all(isinstance(c, str) for c in con.network.color_labels)

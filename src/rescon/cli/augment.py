@@ -9,7 +9,12 @@ from __future__ import annotations
 
 import argparse
 
-from rescon.cli._common import check_time_limit_flag, print_json, write_result_graph
+from rescon.cli._common import (
+    check_graph_out,
+    check_time_limit_flag,
+    print_json,
+    write_result_graph,
+)
 
 EPILOG = """\
 targets (classic notions): rs=R,S  r=R  F_total=F (= rs=F+1,F+1)
@@ -47,7 +52,9 @@ def run(args) -> int:
     from rescon.io import read_graph
 
     check_time_limit_flag(args.time_limit)
+    check_graph_out(args.out, colored=False)  # the colors are checked once they are known
     net = read_graph(args.file)
+    check_graph_out(args.out, colored=net.n_colors > 1)
     res = min_edge_augmentation(net, args.target, method=args.method, time_limit=args.time_limit)
     out = write_result_graph(res, args)
     if args.json:

@@ -10,7 +10,12 @@ from __future__ import annotations
 
 import argparse
 
-from rescon.cli._common import check_time_limit_flag, print_json, write_result_graph
+from rescon.cli._common import (
+    check_graph_out,
+    check_time_limit_flag,
+    print_json,
+    write_result_graph,
+)
 
 EPILOG = """\
 targets (one syntax for design, grow, augment):
@@ -117,13 +122,19 @@ def run(args) -> int:
     """Run ``rescon design``."""
     from rescon.design import design_coloring
     from rescon.errors import GraphInputError
-    from rescon.io import read_colors, read_graph
+    from rescon.io import LabelMatcher, read_colors, read_graph
 
     if args.k < 1:
         raise GraphInputError(f"--colors must be >= 1, got {args.k}")
     check_time_limit_flag(args.time_limit)
+    check_graph_out(args.out, colored=args.k > 1)
     net = read_graph(args.file)
-    fixed = read_colors(args.fixed) if args.fixed else None
+    fixed = None
+    if args.fixed:
+        source = f"--fixed file {args.fixed!r}"
+        match = LabelMatcher(net.labels)
+        raw = read_colors(args.fixed, nodes=net.labels)
+        fixed = {match.find(v, source): c for v, c in raw.items()}
     res = design_coloring(
         net,
         args.k,

@@ -387,8 +387,9 @@ def min_edge_augmentation(
                     cg.add_pair([u, v], sorted(everyone - {u, v}))
     its = 1
     hint = None
-    # start from the degree deficit: every node needs in-degree >= r (pair {v} vs the rest)
-    deficit = sum(max(0, r - len(cg.nbrs[v])) for v in range(net.n)) if r >= 2 else 0
+    # start from the degree deficit: every node needs in-degree >= r (pair {v} vs the rest;
+    # a single node has no rest, and no pair at all: it meets every target as it is)
+    deficit = sum(max(0, r - len(cg.nbrs[v])) for v in range(net.n)) if r >= 2 and net.n >= 2 else 0
     cg.raise_lower(deficit if net.directed else (deficit + 1) // 2)
     while True:
         left = None if deadline is None else deadline - time.perf_counter()

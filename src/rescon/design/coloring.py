@@ -33,10 +33,13 @@ from typing import Any
 import numpy as np
 
 from rescon._interrupt import solve_cpsat
+from rescon._labels import fresh_labels
+from rescon._random import as_rng
 from rescon.design import _engine
 from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError, SolverError, require
+from rescon.io import LabelMatcher
 from rescon.network import Network, as_network
 from rescon.robustness.notions import Notion, check_time_limit
 from rescon.robustness.results import Certificate
@@ -170,6 +173,14 @@ def _per_color(
     return vals, None
 
 
+def _hashable(x: Any) -> bool:
+    try:
+        hash(x)
+    except TypeError:
+        return False
+    return True
+
+
 def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
     net = as_network(G)
     if isinstance(k, bool) or not isinstance(k, int | np.integer):
@@ -184,28 +195,35 @@ def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
     palette: list | None = pal_c if pal_c is not None else pal_k
     if pal_c is not None and pal_k is not None:
         costs = [cost[c] for c in pal_c]
-    fixed = dict(fixed or {})
-    for v in fixed:
-        if v not in net._index:
-            raise GraphInputError(f"`fixed` names unknown node {v!r}")
+    # keys as in colors files: the label itself, else the one label printing as the key
+    match = LabelMatcher(net.labels)
+    fixed = {match.find(v, "`fixed`"): c for v, c in dict(fixed or {}).items()}
+    for v, c in fixed.items():
+        if not _hashable(c):
+            raise GraphInputError(f"`fixed` gives node {v!r} the color {c!r}, not hashable")
     if palette is None:
-        palette = []
-        for c in fixed.values():
-            if c not in palette:
-                palette.append(c)
+        palette = list(dict.fromkeys(fixed.values()))
         if len(palette) > k:
             raise GraphInputError(f"`fixed` uses {len(palette)} colors, more than k={k}")
-        fresh = 0
+        # unnamed colors are interchangeable and a coloring uses at most n of them
+        k = min(k, max(net.n, len(palette)))
+        fresh = fresh_labels(palette)
         while len(palette) < k:
-            if fresh not in palette:
-                palette.append(fresh)
-            fresh += 1
+            palette.append(next(fresh))
     pindex = {c: i for i, c in enumerate(palette)}
+    # a color read from a file is text: "2" names the palette color 2 when no other
+    # palette color prints as "2"
+    by_str: dict[str, int | None] = {}
+    for i, c in enumerate(palette):
+        by_str[str(c)] = i if str(c) not in by_str else None
     fixed_idx: dict[int, int] = {}
     for v, c in fixed.items():
-        if c not in pindex:
+        ci = pindex.get(c)
+        if ci is None:
+            ci = by_str.get(str(c))
+        if ci is None:
             raise GraphInputError(f"`fixed` gives node {v!r} color {c!r}, not one of the k colors")
-        fixed_idx[net.index_of(v)] = pindex[c]
+        fixed_idx[net.index_of(v)] = ci
     cap_list = None
     if caps:
         cap_list = []
@@ -770,7 +788,7 @@ def design_coloring(
     deadline = None if time_limit is None else t0 + float(time_limit)
     if method == "heuristic" and deadline is None:
         deadline = t0 + 60.0
-    rng = np.random.default_rng(seed)
+    rng = as_rng(seed)
     if tgt.maximize:
         return _maximize(prob, tgt, method, deadline, rng, t0)
     notion, r, s = tgt.params

@@ -21,6 +21,7 @@ and so never breaks a notion: all notions are monotone in the edge set).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 from typing import Any
@@ -29,6 +30,8 @@ import networkx as nx
 import numpy as np
 
 from rescon._interrupt import solve_cpsat
+from rescon._labels import fresh_labels
+from rescon._random import as_rng
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
@@ -87,10 +90,6 @@ class Construction:
 
 
 # ---------------------------------------------------------------------------- helpers
-def _rng(seed: Any) -> np.random.Generator:
-    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-
-
 def _check_int(name: str, value: Any, lo: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise GraphInputError(f"`{name}` must be an integer, got {value!r}")
@@ -99,26 +98,13 @@ def _check_int(name: str, value: Any, lo: int) -> int:
     return int(value)
 
 
-def _next_label(g: nx.Graph) -> int:
-    ints = [x for x in g.nodes if isinstance(x, int) and not isinstance(x, bool)]
-    nxt = max(ints) + 1 if ints else 0
-    while nxt in g:
-        nxt += 1
-    return nxt
-
-
 def _palette(g: nx.Graph, n_colors: int) -> list:
-    """The start graph's colors (first-appearance order) topped up with fresh int labels."""
-    pal: list = []
-    for v in g.nodes:
-        c = g.nodes[v]["color"]
-        if c not in pal:
-            pal.append(c)
-    fresh = 0
+    """The start graph's colors (first-appearance order) topped up with fresh labels that
+    do not print like any of them (see :func:`rescon._labels.fresh_labels`)."""
+    pal = list(dict.fromkeys(g.nodes[v]["color"] for v in g.nodes))
+    fresh = fresh_labels(pal)
     while len(pal) < n_colors:
-        if fresh not in pal:
-            pal.append(fresh)
-        fresh += 1
+        pal.append(next(fresh))
     return pal
 
 
@@ -252,24 +238,35 @@ def _grow(
         need = {"classic": (1, 1, r + s - 1)}
     if rule == "mixed":
         cands = [x for x in rules if need[x][1] <= n_colors]
-        # the seed must allow one rule: take the one needing the smallest seed
-        first = min(cands, key=lambda x: max(need[x][0] * need[x][1], need[x][2]))
     else:
         if need[rule][1] > n_colors:
             raise GraphInputError(
                 f"rule {rule!r} needs at least {need[rule][1]} colors, n_colors={n_colors}"
             )
         cands = [rule]
-        first = rule
     if kind == "classic":
         n_colors = 1
-    g, notes = _start_graph(start, target, n_colors, need[first])
+    if start is None:
+        # the seed must allow one rule: the smallest seed any candidate rule can start from
+        # (rs=2,2 with 3 colors: K3 for rule iii, where rule i would need K7)
+        seeds = []
+        for x in cands:
+            with contextlib.suppress(GraphInputError):
+                seeds.append(_start_graph(None, target, n_colors, need[x]))
+        if not seeds:
+            _start_graph(None, target, n_colors, need[cands[0]])  # raises, naming the target
+        g, notes = min(seeds, key=lambda gn: gn[0].number_of_nodes())
+    else:
+        g, notes = _start_graph(start, target, n_colors, need[cands[0]])
     if g.number_of_nodes() > n_nodes:
+        what = "seed" if start is None else "start"
         raise GraphInputError(
-            f"n_nodes={n_nodes} is smaller than the start graph ({g.number_of_nodes()} nodes)"
+            f"n_nodes={n_nodes} is smaller than the {what} graph ({g.number_of_nodes()} nodes)"
         )
-    rng = _rng(seed)
+    rng = as_rng(seed)
     pal = _palette(g, n_colors)
+    # new nodes never print like a start node (GraphML start files have string ids)
+    labels = fresh_labels(g.nodes)
     used: dict[str, int] = {}
     steps = []
     while g.number_of_nodes() < n_nodes:
@@ -282,7 +279,7 @@ def _grow(
             )
         chosen_rule = ok[int(rng.integers(len(ok)))]
         nbrs = _choose_neighbours(rng, chosen_rule, classes, r, s, kind)
-        new = _next_label(g)
+        new = next(labels)
         color = pal[int(rng.integers(len(pal)))] if kind != "classic" else pal[0]
         g.add_node(new, color=color)
         for u in nbrs:
@@ -398,10 +395,11 @@ def mono_robust_growth(
         raise GraphInputError(
             f"n_colors={n_colors}: mono-chromatic robustness needs at least 5 colors (Theorem 4)"
         )
-    rng = _rng(seed)
+    rng = as_rng(seed)
     g = nx.complete_graph(5)
     for v in g.nodes:
         g.nodes[v]["color"] = v
+    labels = fresh_labels(g.nodes)
     while g.number_of_nodes() < n_nodes:
         classes = _by_color(g)
         three = _pick(rng, list(classes), 3)
@@ -410,7 +408,7 @@ def mono_robust_growth(
         extra = min(n_attach - 3, len(rest))
         if extra > 0:
             nbrs += _pick(rng, rest, extra)
-        new = _next_label(g)
+        new = next(labels)
         g.add_node(new, color=int(rng.integers(n_colors)))
         g.add_edges_from((u, new) for u in nbrs)
     return Construction(
@@ -474,7 +472,7 @@ def f_elemental_graph(
     elif tree == "star":
         g.add_edges_from((w[0], x) for x in w[1:])
     elif tree == "random":
-        rng = _rng(seed)
+        rng = as_rng(seed)
         for i, x in enumerate(w[1:], start=1):
             g.add_edge(w[int(rng.integers(i))], x)
     else:

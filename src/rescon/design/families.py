@@ -27,6 +27,7 @@ import networkx as nx
 import numpy as np
 
 from rescon._interrupt import solve_cpsat
+from rescon._random import as_rng
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
 
@@ -40,10 +41,6 @@ __all__ = [
     "knn_ring",
     "random_geometric",
 ]
-
-
-def _rng(seed: Any) -> np.random.Generator:
-    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
 
 def _nx_seed(rng: np.random.Generator) -> int:
@@ -77,7 +74,7 @@ def k_circulant(
     n, k = _pos_int("n", n), _pos_int("k", k)
     if 2 * k >= n:
         raise GraphInputError(f"`k` must be < n/2 for a circulant, got k={k}, n={n}")
-    return _finish(nx.circulant_graph(n, range(1, k + 1)), colors, color_strategy, _rng(seed))
+    return _finish(nx.circulant_graph(n, range(1, k + 1)), colors, color_strategy, as_rng(seed))
 
 
 def knn_ring(
@@ -99,7 +96,7 @@ def knn_ring(
     n, k = _pos_int("n", n), _pos_int("k", k)
     if k >= n:
         raise GraphInputError(f"`k` must be < n, got k={k}, n={n}")
-    rng = _rng(seed)
+    rng = as_rng(seed)
     theta = np.sort(rng.uniform(0, 1, n)) if jitter else np.arange(n) / n
     diff = np.abs(theta[:, None] - theta[None, :])
     dist = np.minimum(diff, 1 - diff)
@@ -131,7 +128,7 @@ def random_geometric(
         radius = math.sqrt(avg_degree / (max(n - 1, 1) * math.pi))
     if radius <= 0:
         raise GraphInputError(f"`radius` must be > 0, got {radius!r}")
-    rng = _rng(seed)
+    rng = as_rng(seed)
     g = nx.random_geometric_graph(n, radius, seed=_nx_seed(rng))
     return _finish(g, colors, color_strategy, rng)
 
@@ -153,7 +150,7 @@ def erdos_renyi(
     prob = float(avg_degree) / max(n - 1, 1) if avg_degree is not None else float(p)  # type: ignore[arg-type]
     if not 0 <= prob <= 1:
         raise GraphInputError(f"`p` must be in [0, 1], got {prob!r}")
-    rng = _rng(seed)
+    rng = as_rng(seed)
     g = nx.gnp_random_graph(n, prob, seed=_nx_seed(rng), directed=directed)
     return _finish(g, colors, color_strategy, rng)
 
@@ -165,7 +162,7 @@ def barabasi_albert(
     n, m = _pos_int("n", n), _pos_int("m", m)
     if m >= n:
         raise GraphInputError(f"`m` must be < n, got m={m}, n={n}")
-    rng = _rng(seed)
+    rng = as_rng(seed)
     return _finish(nx.barabasi_albert_graph(n, m, seed=_nx_seed(rng)), colors, color_strategy, rng)
 
 
@@ -230,7 +227,7 @@ def color_network(
     net = as_network(G)
     k = _pos_int("k", k)
     if strategy == "random":
-        rng = _rng(seed)
+        rng = as_rng(seed)
         return net.with_coloring(rng.integers(k, size=net.n))
     if strategy == "proper":
         und = net.to_networkx()
