@@ -724,7 +724,9 @@ def design_coloring(
     G : networkx graph or Network
         Its own colors are ignored (except through ``fixed``).
     k : int
-        Number of colors available (>= 1).
+        Number of colors available (>= 1). Colors that ``capacity`` / ``cost`` do not name
+        are interchangeable and a coloring uses at most n of them, so such a k is capped
+        at ``max(n, colors in fixed)`` (the result's ``k``).
     target : str or Target
         ``F_total=F``, ``rs=R,S``, ``r=R``, ``mono`` (colored notions) or ``max:F_total``.
     fixed : mapping, optional
