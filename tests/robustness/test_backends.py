@@ -145,6 +145,28 @@ def test_check_agrees_with_exact(G, params, method):
         )
 
 
+@settings(max_examples=25, **SETTINGS)
+@given(
+    colored_graphs(min_nodes=1, max_nodes=8),
+    st.sampled_from([Notion.CLASSIC_RS, Notion.COLORED_RS, Notion.CLASSIC_R, Notion.COLORED_R]),
+    st.sampled_from([(2**62, 3), (3, 2**63), (2**64, 2**64), (2**31, 1)]),
+    st.sampled_from(["cpsat", "milp", "heuristic"]),
+)
+def test_huge_parameters_decide_like_the_clamped_ones(G, notion, rs, method):
+    """r >= n counts no node by degree and s > n lets any number of nodes through, so an
+    absurd r or s is answered as the exact engine answers it (solver models would
+    overflow), and the result still reports the parameters asked for."""
+    r, s = rs
+    net = as_network(G)
+    want = exact.check(net, notion, r, s)
+    got = api.get_backend(method, net).check(net, notion, r, s)
+    assert got.r == r and (got.s == s or not notion.uses_s)
+    if method == "heuristic":
+        assert got.holds in (want.holds, None)
+    else:
+        assert got.holds == want.holds and got.proven
+
+
 @settings(max_examples=30, **SETTINGS)
 @given(colored_graphs(min_nodes=2, max_nodes=12))
 def test_heuristic_bounds_contain_exact(G):

@@ -638,20 +638,21 @@ def check_with_solver(
     when the solver stops on the time limit without a proof or a pair.
     """
     from rescon.robustness import heuristic
-    from rescon.robustness.notions import check_params, parse_notion
+    from rescon.robustness.notions import check_params, effective_params, parse_notion
     from rescon.robustness.results import CheckResult
 
     clock = Clock(time_limit)
     notion = parse_notion(notion)
-    r, s = check_params(notion, r, s)
+    r_user, s_user = check_params(notion, r, s)
+    r, s = effective_params(net.n, r_user, s_user)
     gd = GraphData.of(net)
 
     def done(holds: bool | None, pair: Pair | None, proven: bool) -> CheckResult:
         cert = None if pair is None else verify_pair(gd, pair, notion, r, s)
         return CheckResult(
             notion=notion,
-            r=r,
-            s=s,
+            r=r_user,
+            s=s_user,
             holds=holds,
             certificate=cert,
             proven=proven,

@@ -44,7 +44,7 @@ from rescon.robustness._ip_common import (
     pair_violates_idx,
     verify_pair,
 )
-from rescon.robustness.notions import Notion, check_params, parse_notion
+from rescon.robustness.notions import Notion, check_params, effective_params, parse_notion
 from rescon.robustness.results import CheckResult, RobustnessReport
 
 __all__ = ["candidate_pairs", "check", "figure", "find_pair", "report"]
@@ -552,7 +552,8 @@ def check(
     """
     clock = Clock(time_limit)
     notion = parse_notion(notion)
-    r, s = check_params(notion, r, s)
+    r_user, s_user = check_params(notion, r, s)
+    r, s = effective_params(net.n, r_user, s_user)
     gd = GraphData.of(net)
     pair = None
     if net.n >= 2:
@@ -560,8 +561,8 @@ def check(
     if pair is None:
         return CheckResult(
             notion=notion,
-            r=r,
-            s=s,
+            r=r_user,
+            s=s_user,
             holds=True if net.n < 2 else None,
             certificate=None,
             proven=net.n < 2,
@@ -571,8 +572,8 @@ def check(
     cert = verify_pair(gd, pair, notion, r, s)
     return CheckResult(
         notion=notion,
-        r=r,
-        s=s,
+        r=r_user,
+        s=s_user,
         holds=False,
         certificate=cert,
         proven=True,

@@ -89,6 +89,14 @@ def check_params(notion: Notion, r: Any, s: Any) -> tuple[int, int]:
     return out[0], out[1]
 
 
+def effective_params(n: int, r: int, s: int) -> tuple[int, int]:
+    """``(r, s)`` clamped to ``(n, n + 1)``, which decides the same question on n nodes:
+    a node has at most n - 1 in-neighbours outside its set, so every r >= n counts no node
+    by degree, and at most n nodes count, so every s > n lets any number through. Keeps
+    solver models within their integer range for absurd parameters (r = 2**62)."""
+    return min(r, max(n, 1)), min(s, n + 1)
+
+
 def check_time_limit(time_limit: Any) -> float | None:
     """Validate a ``time_limit`` in seconds: ``None`` (no limit) or a number >= 0, where 0
     leaves only what needs no search (bounds from cheap conditions)."""
