@@ -24,7 +24,9 @@ format       extensions                      notes
                                              ``u v`` means ``u -> v`` when directed.
 ============ =============================== ==============================================
 
-The format comes from the file extension unless ``fmt=`` is given. Node labels are kept as
+The format comes from the file extension unless ``fmt=`` is given (``fmt="csv"``: a comma
+edge list whatever the extension); a file with an unknown extension is read as GraphML
+when it starts with ``<``, since :func:`write_graph` writes GraphML there. Node labels are kept as
 the reader produces them and never renumbered; the readers above are the only coercions
 (GraphML and edge lists give strings, GML gives its labels).
 
@@ -39,7 +41,8 @@ key that is not a node label as such is matched against ``str(label)`` (an int G
 id ``3`` is found by the key ``"3"``); a key matching no node is an error naming the node and
 the file. A graph without any color is a one-color network.
 
-Self-loops and duplicate edges are ignored; :attr:`rescon.Network.notes` says how many.
+Self-loops and duplicate edges are ignored; :attr:`rescon.Network.notes` says how many,
+and also names nodes a GraphML or JSON file declares twice or uses in an edge undeclared.
 
 Writing is atomic: the file is written to a temporary file in the same directory and moved
 into place with :func:`os.replace`, so an interrupted write never leaves a truncated file.
@@ -129,10 +132,8 @@ def _looks_like_xml(path: Path) -> bool:
 
 
 def _is_csv(path: Path, fmt: str | None) -> bool:
-    """Comma-separated edge list: ``fmt="csv"``, or a ``.csv`` file with no other ``fmt``."""
-    if fmt is not None:
-        return str(fmt).lower() == "csv"
-    return path.suffix.lower() == ".csv"
+    """Comma-separated edge list: ``fmt="csv"`` or a ``.csv`` file."""
+    return (fmt is not None and str(fmt).lower() == "csv") or path.suffix.lower() == ".csv"
 
 
 def _read_bytes(path: Path, what: str) -> bytes:
