@@ -241,3 +241,29 @@ def test_theorem_1b_local_model_agreement():
             )
             assert res.agreement and res.safety_held, (trial, attack, adv)
     assert checked >= 8
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.integers(18, 30),
+    st.integers(0, 4),
+    st.sampled_from(["wmsr", "rcpc"]),
+    st.booleans(),
+    st.integers(0, 2**31),
+)
+def test_huge_finite_states_average_as_their_scaled_copies(n, F, algorithm, weighted, seed):
+    """The rule is scale invariant: states near the float64 limit (whose plain sums
+    overflow) give exactly 2^1020 times the trajectory of the unscaled states, since the
+    kernels then sum by an exact power of two; W-MSR and RCP-C, uniform or user weights."""
+    G = nx.complete_graph(n)
+    nx.set_node_attributes(G, {v: v % 3 for v in G}, "color")
+    init = np.random.default_rng(seed).uniform(0.5, 1.5, n)
+    W = np.full((n, n), 1.0 / n) if weighted else None
+    runs = [
+        simulate(
+            G, algorithm=algorithm, F=F, adversaries=[], steps=3, init=init * k, weights=W
+        ).trajectories
+        for k in (1.0, 2.0**1020)
+    ]
+    assert np.isfinite(runs[1]).all()
+    assert np.array_equal(np.asarray(runs[1]), np.asarray(runs[0]) * 2.0**1020)

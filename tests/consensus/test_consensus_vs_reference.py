@@ -11,6 +11,7 @@ import math
 
 import networkx as nx
 import numpy as np
+import pytest
 from consensus_reference import run as ref_run
 from graph_strategies import colored_graphs
 from hypothesis import given, settings
@@ -292,3 +293,12 @@ def test_large_F_and_high_degree_match_reference():
             alg, net, init, adv, F, 8, lambda t, j, i, x, T=T: float(T[t, j])
         )
         np.testing.assert_allclose(T[:, normal], want, rtol=0, atol=1e-12)
+
+
+def test_reference_rule_does_not_overflow_on_huge_finite_states():
+    """The plain rule averages 1.7e308, -1.7e308 and 1e308 to 1e308 / 3, as the kernels
+    do, instead of overflowing the sum (SPEC §3: the average of the kept values)."""
+    from rescon.consensus.algorithms import reference_update
+
+    got = reference_update("wmsr", 1.7e308, [-1.7e308, 1e308], [0, 0], 0)
+    assert got == pytest.approx(1e308 / 3, rel=1e-15)

@@ -35,6 +35,25 @@ from numba import njit
 ALG_WMSR = 0
 ALG_RCPC = 1
 
+#: largest float64; a node's sum of (deg + 1) kept values stays below it when every value
+#: is below ``_FMAX / (deg + 1)`` (weights are at most 1)
+_FMAX = np.finfo(np.float64).max
+
+
+@njit(cache=True)
+def _sum_scale(maxabs, deg):
+    """1.0, or a power of two 2^-k with 2^k >= deg + 1 when summing deg + 1 values of
+    magnitude up to ``maxabs`` could overflow. Scaling by a power of two is exact (outside
+    the subnormal range), so results with scale 1 are bit for bit the plain sums."""
+    if not maxabs > _FMAX / (deg + 1.0):
+        return 1.0
+    sc = 1.0
+    m = 1.0
+    while m < deg + 1.0:
+        sc *= 0.5
+        m *= 2.0
+    return sc
+
 
 @njit(cache=True)
 def _round_small_f(
@@ -138,7 +157,23 @@ def _round_small_f(
             vmin = xi
             vmax = xi
             finite = t0 < inf and b0 > -inf
-            if use_w:
+            # every value lies in [b0, t0]: huge finite states would overflow the sums
+            sc = _sum_scale(max(abs(t0), abs(b0)), deg)
+            if sc != 1.0:  # rare: the scaled twin of the branches below
+                ws = w_self[iu] if use_w else 1.0
+                num = ws * xi * sc
+                z = ws
+                for k in range(deg):
+                    ku = np.uint64(k)
+                    v = row[ku]
+                    keep = (mask[ku] == 0) & (finite | ((v < inf) & (v > -inf)))
+                    w = w_edge[lo + ku] if use_w else 1.0
+                    num += w * v * sc if keep else 0.0
+                    z += w if keep else 0.0
+                    vmin = min(vmin, v if keep else inf)
+                    vmax = max(vmax, v if keep else -inf)
+                num = (num / z) / sc
+            elif use_w:
                 ws = w_self[iu]
                 num = ws * xi
                 z = ws
@@ -410,9 +445,13 @@ def _round_general(
                     while row[k] != b0:
                         k += 1
                     cb = ecolors[lo + k]
-            # ---- pass 2: weighted average of x_i and the kept values
+            # ---- pass 2: weighted average of x_i and the kept values (scaled by a power
+            # of two when huge finite states would overflow the sum; sc = 1 otherwise)
+            top = abs(tv[0]) if na > 0 else 0.0
+            bot = abs(bv[0]) if nb > 0 else 0.0
+            sc = _sum_scale(max(abs(xi), top, bot), deg)
             ws = w_self[i] if use_w else 1.0
-            num = ws * xi
+            num = ws * xi * sc
             z = ws
             vmin = xi
             vmax = xi
@@ -439,7 +478,7 @@ def _round_general(
                     drop = in_t | in_b
                 keep = (not drop) & np.isfinite(v)
                 w = w_edge[e] if use_w else 1.0
-                num += w * v if keep else 0.0
+                num += w * v * sc if keep else 0.0
                 z += w if keep else 0.0
                 vmin = min(vmin, v if keep else np.inf)
                 vmax = max(vmax, v if keep else -np.inf)
@@ -456,7 +495,7 @@ def _round_general(
                     quota_b = F
                     for k in range(F):
                         quota_b -= bv[k] < thr_b
-                num = ws * xi
+                num = ws * xi * sc
                 z = ws
                 vmin = xi
                 vmax = xi
@@ -479,11 +518,11 @@ def _round_general(
                         drop = in_t | in_b
                     keep = (not drop) & np.isfinite(v)
                     w = w_edge[e] if use_w else 1.0
-                    num += w * v if keep else 0.0
+                    num += w * v * sc if keep else 0.0
                     z += w if keep else 0.0
                     vmin = min(vmin, v if keep else np.inf)
                     vmax = max(vmax, v if keep else -np.inf)
-            out[i, c] = min(max(num / z, vmin), vmax)
+            out[i, c] = min(max((num / z) / sc, vmin), vmax)
 
 
 @njit(cache=True)

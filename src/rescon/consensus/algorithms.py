@@ -47,6 +47,7 @@ change.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -144,12 +145,18 @@ def reference_update(
     above = sorted((p for p, v in enumerate(vals) if v > x_i), key=lambda p: (-vals[p], p))[:F]
     below = sorted((p for p, v in enumerate(vals) if v < x_i), key=lambda p: (vals[p], p))[:F]
     dropped = alg.drop(above, below, colors) if F > 0 else set()
-    num, z, lo, hi = self_weight * x_i, self_weight, x_i, x_i
-    for p, v in enumerate(vals):
-        if p in dropped or not math.isfinite(v):
-            continue
+    kept = [p for p, v in enumerate(vals) if p not in dropped and math.isfinite(v)]
+    # as the kernels: huge finite states are summed scaled by an exact power of two, so
+    # that the sum cannot overflow where the average itself is representable
+    biggest = max([abs(x_i), *(abs(vals[p]) for p in kept)])
+    sc = 1.0
+    if biggest > sys.float_info.max / (len(vals) + 1):
+        sc = math.ldexp(1.0, -math.ceil(math.log2(len(vals) + 1)))
+    num, z, lo, hi = self_weight * x_i * sc, self_weight, x_i, x_i
+    for p in kept:
+        v = vals[p]
         w = 1.0 if weights is None else weights[p]
-        num += w * v
+        num += w * v * sc
         z += w
         lo, hi = min(lo, v), max(hi, v)
-    return min(max(num / z, lo), hi)
+    return min(max((num / z) / sc, lo), hi)
