@@ -180,3 +180,58 @@ def test_boolean_colors_stay_apart_from_numbers():
     net = as_network(g)
     assert net.n_colors == 3
     assert net.coloring()[1] is True
+
+
+def test_network_arrays_are_read_only_views():
+    """A Network's arrays cannot be written through it (results may share them with the
+    caller's network), while the caller's own arrays stay writable."""
+    indptr = np.array([0, 1, 2], dtype=np.int64)
+    net = as_network(nx.path_graph(2))
+    for arr in (net.indptr, net.indices, net.colors):
+        with pytest.raises(ValueError, match="read-only"):
+            arr[0] = 1
+    other = Network(
+        labels=(0, 1),
+        indptr=indptr,
+        indices=np.array([1, 0], dtype=np.int32),
+        colors=np.zeros(2, dtype=np.int32),
+        color_labels=(0,),
+        directed=False,
+        n_edges=1,
+    )
+    assert indptr.flags.writeable and not other.indptr.flags.writeable
+
+
+def test_pandas_missing_values_count_as_no_color():
+    """pd.NA and pd.NaT (pandas' nullable columns) are no color, as NaN is (README)."""
+    pd = pytest.importorskip("pandas")
+    for missing in (pd.NA, pd.NaT):
+        g = nx.path_graph(3)
+        nx.set_node_attributes(g, {0: "linux", 1: "win", 2: missing}, "color")
+        with pytest.raises(GraphInputError, match="node 2 has no color"):
+            as_network(g)
+
+
+def test_colors_argument_takes_sequences_and_series():
+    """colors= may be a mapping, a sequence in node order or a pandas Series (by its
+    index); a wrong length or another type is a one-line error."""
+    g = nx.path_graph(["a", "b", "c"])
+    assert as_network(g, colors=[1, 2, 1]).coloring() == {"a": 1, "b": 2, "c": 1}
+    pd = pytest.importorskip("pandas")
+    series = pd.Series({"c": "x", "b": "y", "a": "x"})
+    assert as_network(g, colors=series).coloring() == {"a": "x", "b": "y", "c": "x"}
+    with pytest.raises(GraphInputError, match="3 entries for 2 nodes|has 2 entries for 3"):
+        as_network(g, colors=[1, 2])
+    with pytest.raises(GraphInputError, match="must be a mapping node -> color"):
+        as_network(g, colors="abc")
+    with pytest.raises(GraphInputError, match="has 2 entries for 4 nodes"):
+        Network.from_edges(4, [(0, 1)], colors=["a", "b"])
+
+
+def test_color_attr_none_ignores_the_graphs_colors():
+    """color_attr=None reads a graph as one-colored, even with partial colors."""
+    g = nx.path_graph(3)
+    g.nodes[0]["color"] = "a"
+    assert as_network(g, color_attr=None).n_colors == 1
+    colored = as_network(nx.path_graph(3), colors=[0, 1, 2])
+    assert as_network(colored, color_attr=None).n_colors == 1

@@ -68,6 +68,16 @@ class Network:
     notes: tuple[str, ...] = ()
     _index: dict = field(default_factory=dict, repr=False)
 
+    def __post_init__(self) -> None:
+        # frozen fields do not freeze arrays: read-only views, so that no result (whose
+        # network may share these arrays with the caller's) can corrupt another network
+        for name in ("indptr", "indices", "colors"):
+            arr = getattr(self, name)
+            if isinstance(arr, np.ndarray) and arr.flags.writeable:
+                view = arr.view()
+                view.setflags(write=False)
+                object.__setattr__(self, name, view)
+
     # ------------------------------------------------------------------ basic facts
     @property
     def n(self) -> int:
@@ -215,15 +225,19 @@ class Network:
         labels = range(n_or_labels) if isinstance(n_or_labels, int) else list(n_or_labels)
         g.add_nodes_from(labels)
         g.add_edges_from(edges)
-        if colors is not None and not isinstance(colors, Mapping):
-            colors = dict(zip(labels, colors, strict=True))
+        if colors is not None:
+            # a sequence follows the labels given here (edges may add further nodes)
+            colors = _colors_mapping(colors, tuple(labels))
         return as_network(g, colors=colors)
 
 
 def _is_missing(c: Any) -> bool:
     # NaN is how pandas and numpy spell "no value"; as a dict key each NaN object would
-    # also be a color of its own (NaN != NaN), so nodes would be silently told apart
-    return c is None or (isinstance(c, float) and math.isnan(c))
+    # also be a color of its own (NaN != NaN), so nodes would be silently told apart.
+    # pandas' nullable columns use pd.NA / pd.NaT (named here: pandas is optional)
+    if c is None or (isinstance(c, float) and math.isnan(c)):
+        return True
+    return type(c).__name__ in ("NAType", "NaTType") and type(c).__module__.startswith("pandas")
 
 
 def _encode_colors(values: list, labels: tuple) -> tuple[np.ndarray, tuple]:
@@ -240,11 +254,31 @@ def _encode_colors(values: list, labels: tuple) -> tuple[np.ndarray, tuple]:
     return out, tuple(v for _, v in ids)
 
 
+def _colors_mapping(colors: Any, labels: tuple) -> dict:
+    """``colors=`` as a dict: a mapping (or a pandas Series, by its index) as is, a
+    sequence in node order by position."""
+    if isinstance(colors, Mapping):
+        return dict(colors)
+    if hasattr(colors, "items") and hasattr(colors, "index"):  # pandas Series
+        return dict(colors.items())
+    if isinstance(colors, str | bytes) or not isinstance(colors, list | tuple | np.ndarray):
+        raise GraphInputError(
+            "`colors` must be a mapping node -> color or a sequence in node order, "
+            f"got {type(colors).__name__}"
+        )
+    if len(colors) != len(labels):
+        raise GraphInputError(
+            f"`colors` has {len(colors)} entries for {len(labels)} nodes (a sequence is "
+            "taken in node order)"
+        )
+    return dict(zip(labels, list(colors), strict=True))
+
+
 def as_network(
     graph: Any,
     *,
-    color_attr: str = "color",
-    colors: Mapping[Hashable, Hashable] | None = None,
+    color_attr: str | None = "color",
+    colors: Mapping[Hashable, Hashable] | Iterable[Hashable] | None = None,
 ) -> Network:
     """Normalise a graph into a :class:`Network` (the one door of every public function).
 
@@ -252,11 +286,13 @@ def as_network(
     ----------
     graph : Network or networkx.Graph / DiGraph / MultiGraph / MultiDiGraph
         The network. A :class:`Network` is returned as is unless ``colors`` is given.
-    color_attr : str, default "color"
-        Node attribute holding the color.
-    colors : mapping, optional
-        ``node -> color``; overrides the attribute. Must name only existing nodes and cover
-        all of them (or, together with the attribute, leave none uncolored).
+    color_attr : str or None, default "color"
+        Node attribute holding the color; ``None`` ignores the graph's own colors (the
+        design functions, which choose the colors themselves, read graphs this way).
+    colors : mapping, sequence or pandas Series, optional
+        ``node -> color`` (a sequence: one color per node, in node order); overrides the
+        attribute. Must name only existing nodes and cover all of them (or, together with
+        the attribute, leave none uncolored).
 
     Raises
     ------
@@ -272,7 +308,12 @@ def as_network(
     (3, 1, [0, 2])
     """
     if isinstance(graph, Network):
-        return graph if colors is None else graph.with_coloring({**graph.coloring(), **colors})
+        if color_attr is None and colors is None:
+            return graph.with_coloring(np.zeros(graph.n, dtype=np.int64))
+        if colors is None:
+            return graph
+        colors = _colors_mapping(colors, graph.labels)
+        return graph.with_coloring({**graph.coloring(), **colors})
     if not isinstance(graph, nx.Graph):
         raise GraphInputError(
             f"expected a networkx graph or rescon.Network, got {type(graph).__name__}"
@@ -281,6 +322,8 @@ def as_network(
     n = len(labels)
     if n == 0:
         raise GraphInputError("the graph is empty (no nodes)")
+    if colors is not None:
+        colors = _colors_mapping(colors, labels)
     index = {lab: i for i, lab in enumerate(labels)}
     directed = graph.is_directed()
 
@@ -295,7 +338,7 @@ def as_network(
         if colors is not None and lab in colors:
             c = colors[lab]
         else:
-            c = graph.nodes[lab].get(color_attr)
+            c = None if color_attr is None else graph.nodes[lab].get(color_attr)
         if _is_missing(c):
             first_missing = lab if first_missing is None else first_missing
         else:
