@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import networkx as nx
+import numpy as np
 import pytest
 
 from rescon.errors import GraphInputError
@@ -250,3 +251,20 @@ def test_import_is_light():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("bad", ["3", float("inf"), float("nan"), 2.5, True])
+def test_parameters_must_be_integers(bad):
+    """r given as text, inf, NaN, a fraction or a bool is a one-line error; 3.0 and numpy
+    ints are accepted."""
+    K5 = nx.complete_graph(5)
+    with pytest.raises(GraphInputError, match="`r` must be"):
+        api.is_robust(K5, "classic_r", r=bad)
+    assert api.is_robust(K5, "classic_r", r=3.0).holds
+    assert api.is_robust(K5, "classic_r", r=np.int64(3)).holds
+
+
+def test_verify_certificate_refuses_unhashable_members():
+    """A certificate whose sets hold lists is a one-line error, not a TypeError."""
+    with pytest.raises(GraphInputError, match="collections of node labels"):
+        api.verify_certificate(nx.complete_graph(5), ([[0]], [1]), "classic_r", r=2)

@@ -21,6 +21,7 @@ so that every certificate the engines return can be re-checked independently of 
 
 from __future__ import annotations
 
+import math
 import numbers
 from collections.abc import Hashable, Iterable
 from enum import Enum
@@ -76,13 +77,13 @@ def check_params(notion: Notion, r: Any, s: Any) -> tuple[int, int]:
             continue
         if val is None:
             raise GraphInputError(f"`{name}` is required for notion {notion.value!r}")
-        if isinstance(val, bool) or not isinstance(val, int):
-            try:
-                if float(val) != int(val):
-                    raise ValueError
-                val = int(val)
-            except (TypeError, ValueError):
-                raise GraphInputError(f"`{name}` must be a positive integer, got {val!r}") from None
+        if isinstance(val, bool) or not isinstance(val, numbers.Integral):
+            # 3.0 is 3; "3", 2.5, inf and NaN are not parameters
+            ok = isinstance(val, numbers.Real) and not isinstance(val, bool)
+            ok = ok and math.isfinite(float(val)) and float(val) == int(val)
+            if not ok:
+                raise GraphInputError(f"`{name}` must be a positive integer, got {val!r}")
+            val = int(val)
         if val < 1:
             raise GraphInputError(f"`{name}` must be >= 1, got {val}")
         out.append(int(val))
@@ -145,7 +146,12 @@ def pair_violates(
         Must be non-empty and disjoint, else ``GraphInputError``.
     """
     notion = parse_notion(notion)
-    A, B = set(S1), set(S2)
+    try:
+        A, B = set(S1), set(S2)
+    except TypeError:
+        raise GraphInputError(
+            "a certificate's S1 and S2 must be collections of node labels"
+        ) from None
     if not A or not B:
         raise GraphInputError("a certificate needs two non-empty sets S1 and S2")
     if A & B:
