@@ -175,3 +175,16 @@ def test_undecided_greedy_is_never_a_proven_minimum(monkeypatch, tmp_path, capsy
     write_graph(G, path)
     assert main(["augment", str(path), "--target", "r=2", "--time-limit", "5"]) == 1
     assert capsys.readouterr().out.startswith("undecided: the checks ran out of time")
+
+
+def test_augmented_network_keeps_the_callers_colors_and_edges_are_frozen():
+    """Colors play no part in a classic target, but the augmented network keeps them
+    (partial colors are accepted), and added_edges is a tuple that cannot drift from k."""
+    g = nx.path_graph(4)
+    nx.set_node_attributes(g, {0: "a", 1: "b", 2: "a", 3: "b"}, "color")
+    res = min_edge_augmentation(g, "r=2")
+    assert res.network.coloring() == {0: "a", 1: "b", 2: "a", 3: "b"}
+    assert isinstance(res.added_edges, tuple) and len(res.added_edges) == res.k
+    h = nx.path_graph(4)
+    h.nodes[0]["color"] = "a"
+    assert min_edge_augmentation(h, "r=2").k == res.k

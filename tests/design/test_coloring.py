@@ -181,3 +181,32 @@ def test_f_total_past_the_exact_engine_stops_at_its_deadline(monkeypatch):
     F, proven = _engine.f_total(net, colored=False, start=1, deadline=time.perf_counter() - 1)
     assert (F, proven, seen) == (1, False, [0.0])
     assert _engine.f_total(net, colored=False) == (-1, False) and seen[-1] is None
+
+
+def test_results_cannot_be_edited_and_do_not_share_writable_arrays():
+    """A returned coloring result is read-only through and through: its mappings refuse
+    assignment and its network's arrays (shared with the input) are read-only."""
+    net = as_network(nx.circulant_graph(8, [1, 2]))
+    res = design_coloring(net, 3, "F_total=2")
+    with pytest.raises(TypeError):
+        res.coloring[0] = 99
+    with pytest.raises(TypeError):
+        res.figures["target_met"] = False
+    with pytest.raises(ValueError, match="read-only"):
+        res.network.indices[:] = 0
+    assert res.to_dict()["figures"]["target_met"] is True
+
+
+def test_design_ignores_partial_colors_of_its_input():
+    """The input's colors play no part, so a graph with some colored nodes is fine."""
+    g = nx.cycle_graph(6)
+    g.nodes[0]["color"] = "a"
+    res = design_coloring(g, 2, "r=1")
+    assert res.feasible is True
+
+
+def test_min_colors_refuses_a_non_integer_max_k():
+    """max_k="two" or 2.9 is a one-line error, not a ValueError or a silent 2."""
+    for bad in ("two", 2.9):
+        with pytest.raises(GraphInputError, match="`max_k` must be an integer"):
+            min_colors(nx.cycle_graph(5), "r=1", max_k=bad)

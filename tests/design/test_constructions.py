@@ -170,3 +170,14 @@ def test_growth_from_string_labels_keeps_label_types():
     labels = con.network.labels
     assert all(isinstance(v, str) for v in labels) and len({str(v) for v in labels}) == 10
     assert all(isinstance(c, str) for c in con.network.color_labels)
+
+
+def test_seed_graph_and_theorem5_check_their_parameters():
+    """seed_graph with 0 colors and theorem5_coloring with a negative time limit are
+    one-line errors (they were a ZeroDivisionError and silently accepted)."""
+    from rescon.design import seed_graph, theorem5_coloring
+
+    with pytest.raises(GraphInputError, match="`n_colors` must be >= 1"):
+        seed_graph("rs=2,2", 0)
+    with pytest.raises(GraphInputError, match="time_limit"):
+        theorem5_coloring(nx.complete_graph(5), time_limit=-1)

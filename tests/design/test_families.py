@@ -69,3 +69,28 @@ def test_color_network_strategies():
         color_network(g, 2, "proper")
     d = color_network(nx.complete_graph(5), 5, "designed", target="mono")
     assert d.n_colors == 5
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"radius": float("nan")}, "`radius` must be a finite number"),
+        ({"avg_degree": "4"}, "`avg_degree` must be a finite number"),
+        ({"avg_degree": float("nan")}, "`avg_degree` must be a finite number"),
+        ({"radius": -0.1}, "`radius` must be > 0"),
+    ],
+)
+def test_random_geometric_refuses_nonsense_sizes(kwargs, message):
+    """NaN or text radii / degrees used to give an empty graph or a TypeError."""
+    from rescon.design.families import random_geometric
+
+    with pytest.raises(GraphInputError, match=message):
+        random_geometric(10, **kwargs)
+
+
+def test_erdos_renyi_refuses_text_probability():
+    """p="x" is a one-line error naming p."""
+    from rescon.design.families import erdos_renyi
+
+    with pytest.raises(GraphInputError, match="`p` must be a finite number"):
+        erdos_renyi(10, p="x")

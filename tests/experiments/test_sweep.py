@@ -412,3 +412,16 @@ def test_worst_case_search_left_undecided_sends_extremes_and_says_so(monkeypatch
     )
     with pytest.raises(SolverError):
         tasks.simulate_task(net, **args)
+
+
+def test_views_refuse_odd_arguments_and_take_a_single_filter_string(small_db):
+    """bins must be an integer, x / y / by distinct columns; a single "key=value" string
+    is one filter (it used to be read character by character)."""
+    df = small_db[3]
+    for bins in (2.5, "3"):
+        with pytest.raises(GraphInputError, match="`bins` must be an integer"):
+            views.aggregate(df, "F", "agreement_rate", bins=bins)
+    with pytest.raises(GraphInputError, match="must be different columns"):
+        views.aggregate(df, "F", "agreement_rate", "F")
+    kept = views.filter_results(df, "colors=3")
+    assert len(kept) and set(kept["colors"]) == {3}

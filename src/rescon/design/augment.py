@@ -26,8 +26,6 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from rescon._interrupt import solve_cpsat
 from rescon.design import _engine
 from rescon.design._cegar import post_pair_fine
@@ -53,7 +51,7 @@ class AugmentResult:
 
     Attributes
     ----------
-    added_edges : list of (label, label)
+    added_edges : tuple of (label, label)
         Edges to add (user labels; ``(u, v)`` means u -> v on a directed graph).
     network : Network or None
         The augmented graph (None when the target is unreachable).
@@ -68,7 +66,7 @@ class AugmentResult:
         Proven lower bound on the number of edges needed.
     """
 
-    added_edges: list
+    added_edges: tuple
     network: Network | None
     k: int | None
     feasible: bool | None
@@ -81,6 +79,10 @@ class AugmentResult:
     reason: str | None = None
     certificate: Certificate | None = None
     notes: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        # frozen fields, read-only contents: k and added_edges cannot drift apart
+        object.__setattr__(self, "added_edges", tuple(tuple(e) for e in self.added_edges))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form used by ``rescon augment --json``."""
@@ -273,7 +275,8 @@ def min_edge_augmentation(
     Parameters
     ----------
     G : networkx graph or Network
-        Its colors are ignored (classic notions).
+        Its colors play no part (classic notions; partial colors are fine); the
+        augmented network keeps them.
     target : str or Target
         ``rs=R,S``, ``r=R`` or ``F_total=F`` (read as classic; ``mono`` is refused).
     method : {"auto", "exact", "heuristic"}
@@ -308,8 +311,11 @@ def min_edge_augmentation(
     if method not in _METHODS:
         raise GraphInputError(f"unknown method {method!r}; valid methods: {', '.join(_METHODS)}")
     time_limit = check_time_limit(time_limit)
-    net = as_network(G)
-    net = net.with_coloring(np.zeros(net.n, dtype=np.int64)) if net.n_colors > 1 else net
+    try:
+        user = as_network(G)
+    except GraphInputError:
+        user = None  # e.g. partial colors: they play no part in a classic target
+    net = as_network(G, color_attr=None)
     notion, r, s = tgt.params
     deadline = None if time_limit is None else t0 + time_limit
     if method == "auto":
@@ -325,6 +331,8 @@ def min_edge_augmentation(
 
     def done(added, feasible, proven, bound, meth, its, reason=None, cert=None, notes=()):
         aug = _augmented(net, added) if feasible is not False else None
+        if aug is not None and user is not None and user.n_colors > 1:
+            aug = aug.with_coloring(user.coloring())  # the caller's colors, kept
         labels = [(net.labels[u], net.labels[v]) for u, v in added]
         return AugmentResult(
             labels,

@@ -28,6 +28,7 @@ from __future__ import annotations
 import time
 from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -74,7 +75,9 @@ class ColoringResult:
         coloring); None: undecided (time limit, or a heuristic failed).
     proven_optimal : bool
         For ``max:F_total``: F_total proven maximal; with costs: cost proven minimal; for a
-        plain target: the answer (feasible or not) is proven.
+        plain target: the exact search settled the answer (feasible or not). A heuristic
+        reports False even for a verified coloring: there ``feasible=True`` is what says
+        the target is met.
     bound : int, float or None
         ``max:F_total``: proven upper bound on F_total (``None`` if none is known or it is
         unbounded); costs: proven lower bound on the cost; otherwise ``None``.
@@ -86,9 +89,9 @@ class ColoringResult:
         Number of colors allowed.
     """
 
-    coloring: dict | None
+    coloring: Mapping | None
     network: Network | None
-    figures: dict
+    figures: Mapping
     feasible: bool | None
     proven_optimal: bool
     bound: int | float | None
@@ -101,6 +104,12 @@ class ColoringResult:
     certificate: Certificate | None = None
     notes: tuple[str, ...] = field(default=())
 
+    def __post_init__(self) -> None:
+        # frozen fields, read-only contents: a caller cannot edit a returned result
+        if self.coloring is not None:
+            object.__setattr__(self, "coloring", MappingProxyType(dict(self.coloring)))
+        object.__setattr__(self, "figures", MappingProxyType(dict(self.figures)))
+
     def to_dict(self) -> dict[str, Any]:
         """JSON form used by ``rescon design --json``."""
         return {
@@ -109,7 +118,7 @@ class ColoringResult:
             "feasible": self.feasible,
             "proven_optimal": self.proven_optimal,
             "bound": self.bound,
-            "figures": self.figures,
+            "figures": dict(self.figures),
             "coloring": None
             if self.coloring is None
             else [[v, c] for v, c in self.coloring.items()],
@@ -182,7 +191,7 @@ def _hashable(x: Any) -> bool:
 
 
 def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
-    net = as_network(G)
+    net = as_network(G, color_attr=None)  # its own colors play no part (even partial ones)
     if isinstance(k, bool) or not isinstance(k, int | np.integer):
         raise GraphInputError(f"`k` must be an integer >= 1, got {k!r}")
     k = int(k)
@@ -964,9 +973,11 @@ def min_colors(
         raise GraphInputError("min_colors needs a yes/no target, not 'max:F_total'")
     time_limit = check_time_limit(time_limit)
     net = as_network(G)
-    max_k = net.n if max_k is None else int(max_k)
-    if max_k < 1:
-        raise GraphInputError(f"`max_k` must be >= 1, got {max_k}")
+    if max_k is None:
+        max_k = net.n
+    elif isinstance(max_k, bool) or not isinstance(max_k, int | np.integer) or max_k < 1:
+        raise GraphInputError(f"`max_k` must be an integer >= 1, got {max_k!r}")
+    max_k = int(max_k)
     n_fixed = len(set((fixed or {}).values()))
     all_proven = True
     last = None

@@ -22,8 +22,9 @@ and so never breaks a notion: all notions are monotone in the edge set).
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Hashable
+from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 import networkx as nx
@@ -35,6 +36,7 @@ from rescon._random import as_rng
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
+from rescon.robustness.notions import check_time_limit
 
 __all__ = [
     "Construction",
@@ -69,7 +71,10 @@ class Construction:
     network: Network
     guarantee: Target | None
     notes: tuple[str, ...] = ()
-    details: dict = field(default_factory=dict)
+    details: Mapping = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "details", MappingProxyType(dict(self.details)))
 
     def verify(self, *, method: str = "auto") -> bool | None:
         """Re-check the guarantee with the robustness engine (``None`` if no guarantee)."""
@@ -137,6 +142,7 @@ def seed_graph(
     distinct colors is (r, s)-robust with coloring for every r and s.
     """
     target = parse_target(target)
+    n_colors = _check_int("n_colors", n_colors, 1)
     for m in range(max(1, min_nodes), max_nodes + 1):
         g = nx.complete_graph(m)
         for v in g.nodes:
@@ -568,6 +574,7 @@ def theorem5_coloring(
     net = as_network(G, color_attr=color_attr)
     if method not in ("auto", "dsatur", "exact"):
         raise GraphInputError(f"unknown method {method!r}; valid: 'auto', 'dsatur', 'exact'")
+    time_limit = check_time_limit(time_limit)
     und = net.to_networkx().to_undirected(as_view=False) if net.directed else net.to_networkx()
     und.remove_edges_from(nx.selfloop_edges(und))
     notes: list[str] = []

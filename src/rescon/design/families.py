@@ -21,6 +21,7 @@ name                      graph
 from __future__ import annotations
 
 import math
+import numbers
 from typing import Any
 
 import networkx as nx
@@ -65,6 +66,20 @@ def _finish(g: nx.Graph, colors: int | None, color_strategy: str, rng) -> Networ
     if colors is not None:
         net = color_network(net, colors, strategy=color_strategy, seed=rng)
     return net
+
+
+def _real(name: str, value: Any) -> float:
+    """A finite real number (numpy scalars too); strings, bools and NaN are refused."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise GraphInputError(f"`{name}` must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _pos_real(name: str, value: Any) -> float:
+    x = _real(name, value)
+    if not x > 0:
+        raise GraphInputError(f"`{name}` must be > 0, got {value!r}")
+    return x
 
 
 def k_circulant(
@@ -123,11 +138,9 @@ def random_geometric(
     if (avg_degree is None) == (radius is None):
         raise GraphInputError("give exactly one of `avg_degree` and `radius`")
     if radius is None:
-        if avg_degree is None or avg_degree <= 0:
-            raise GraphInputError(f"`avg_degree` must be > 0, got {avg_degree!r}")
+        avg_degree = _pos_real("avg_degree", avg_degree)
         radius = math.sqrt(avg_degree / (max(n - 1, 1) * math.pi))
-    if radius <= 0:
-        raise GraphInputError(f"`radius` must be > 0, got {radius!r}")
+    radius = _pos_real("radius", radius)
     rng = as_rng(seed)
     g = nx.random_geometric_graph(n, radius, seed=_nx_seed(rng))
     return _finish(g, colors, color_strategy, rng)
@@ -147,7 +160,10 @@ def erdos_renyi(
     n = _pos_int("n", n)
     if (avg_degree is None) == (p is None):
         raise GraphInputError("give exactly one of `p` and `avg_degree`")
-    prob = float(avg_degree) / max(n - 1, 1) if avg_degree is not None else float(p)  # type: ignore[arg-type]
+    if avg_degree is not None:
+        prob = _pos_real("avg_degree", avg_degree) / max(n - 1, 1)
+    else:
+        prob = _real("p", p)
     if not 0 <= prob <= 1:
         raise GraphInputError(f"`p` must be in [0, 1], got {prob!r}")
     rng = as_rng(seed)

@@ -42,7 +42,7 @@ import itertools
 import json
 import sys
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -547,7 +547,7 @@ def _fig4(ctx: _Ctx) -> list[Claim]:
     ]
 
 
-def _coloring_text(coloring: dict) -> str:
+def _coloring_text(coloring: Mapping) -> str:
     by: dict[Any, list] = {}
     for v, c in coloring.items():
         by.setdefault(c, []).append(v)

@@ -27,6 +27,7 @@ Examples
 from __future__ import annotations
 
 import json
+import numbers
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -138,6 +139,8 @@ def filter_results(df, filters: Mapping[str, Any] | Iterable[str] | None):
     if not filters:
         return df
     wanted: dict[str, list] = {}
+    if isinstance(filters, str):
+        filters = [filters]  # one "key=value", not its characters
     if isinstance(filters, Mapping):
         for k, v in filters.items():
             wanted.setdefault(k, []).extend(v if isinstance(v, list | tuple | set) else [v])
@@ -205,6 +208,9 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     """
     import pandas as pd
 
+    named = [c for c in (x, y, by) if c is not None]
+    if len(set(named)) < len(named):
+        raise GraphInputError(f"x, y and by must be different columns, got {named}")
     for name, what in ((x, "x"), (by, "by")):
         if name is not None and name not in df.columns:
             raise _unknown(name, df, what)
@@ -221,7 +227,11 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         raise GraphInputError(f"y column {y!r} is not numeric (it holds {values.dtype})")
     if df.empty:
         raise GraphInputError("no rows to aggregate (check the filters and the error column)")
-    if bins is not None and (isinstance(bins, bool) or not 1 <= bins <= MAX_BINS):
+    if bins is not None and (
+        isinstance(bins, bool)
+        or not isinstance(bins, numbers.Integral)
+        or not 1 <= bins <= MAX_BINS
+    ):
         raise GraphInputError(f"`bins` must be an integer in 1..{MAX_BINS}, got {bins!r}")
     work = pd.DataFrame({"_y": values.astype(float)})
     xs = df[x]
