@@ -134,6 +134,24 @@ class Attack:
         return f"{type(self).__name__}({self.spec()!r})"
 
 
+def describe_value(out: Any) -> str:
+    """A short one-line ``repr`` of what a user function returned (for error messages)."""
+    text = " ".join(repr(out).split())
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _number(attack: str, param: str, v: Any) -> float:
+    """``v`` as a float, or an error naming the attack and the parameter."""
+    bad = GraphInputError(f"{attack} attack: `{param}` must be a number, got {v!r}")
+    # float("5") would pass, but text here is almost always a misplaced argument
+    if isinstance(v, str | bytes):
+        raise bad
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise bad from None
+
+
 def _per_series(ts: np.ndarray, per_t: np.ndarray, ctx: AttackContext) -> np.ndarray:
     """Broadcast a value per round to ``(len(ts), n_adv, d)``."""
     return np.broadcast_to(per_t[:, None, None], (ts.size, ctx.n_adv, ctx.d)).astype(float)
@@ -149,6 +167,19 @@ class Constant(Attack):
     name = "constant"
 
     def __init__(self, value: float | Sequence[float] | Mapping[Hashable, float] = 1000.0):
+        if isinstance(value, Mapping):
+            for lab, v in value.items():
+                _number("constant", f"value[{lab!r}]", v)
+        elif isinstance(value, str | bytes) or np.ndim(value) == 0:
+            _number("constant", "value", value)
+        else:
+            try:
+                np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                raise GraphInputError(
+                    f"constant attack: `value` must be a number, a sequence of numbers or a "
+                    f"mapping adversary -> number, got {describe_value(value)}"
+                ) from None
         self.value = value
 
     def _vec(self, ctx: AttackContext) -> np.ndarray:
@@ -200,7 +231,8 @@ class Extremes(Attack):
     def __init__(self, high: float = 1000.0, low: float = -1000.0, mode: str = "both"):
         if mode not in ("both", "high", "low"):
             raise GraphInputError(f"extremes attack: mode must be both, high or low, got {mode!r}")
-        self.high, self.low, self.mode = float(high), float(low), mode
+        self.high, self.low = _number("extremes", "high", high), _number("extremes", "low", low)
+        self.mode = mode
 
     def _vec(self, ctx):
         if self.mode == "high":
@@ -226,13 +258,15 @@ class Oscillating(Attack):
     def __init__(
         self, amplitude: float = 1.0, period: float = 10.0, center: float = 0.0, shape: str = "sine"
     ):
-        if not period > 0:
-            raise GraphInputError(f"oscillating attack: period must be > 0, got {period!r}")
+        if not _number("oscillating", "period", period) > 0:
+            raise GraphInputError(f"oscillating attack: `period` must be > 0, got {period!r}")
         if shape not in ("sine", "square"):
             raise GraphInputError(
                 f"oscillating attack: shape must be sine or square, got {shape!r}"
             )
-        self.amplitude, self.period, self.center = float(amplitude), float(period), float(center)
+        self.amplitude = _number("oscillating", "amplitude", amplitude)
+        self.period = float(period)
+        self.center = _number("oscillating", "center", center)
         self.shape = shape
 
     def _at(self, ts: np.ndarray) -> np.ndarray:
@@ -256,7 +290,7 @@ class Ramp(Attack):
     name = "ramp"
 
     def __init__(self, start: float = 0.0, rate: float = 1.0):
-        self.start, self.rate = float(start), float(rate)
+        self.start, self.rate = _number("ramp", "start", start), _number("ramp", "rate", rate)
 
     def values(self, t, ctx):
         return np.full((ctx.n_adv, ctx.d), self.start + self.rate * t)
@@ -272,14 +306,15 @@ class RandomAttack(Attack):
     name = "random"
 
     def __init__(self, low: float = -1.0, high: float = 1.0):
+        low, high = _number("random", "low", low), _number("random", "high", high)
         if not high >= low:
             raise GraphInputError(f"random attack: needs low <= high, got low={low}, high={high}")
-        if not np.isfinite(float(high) - float(low)):
+        if not np.isfinite(high - low):
             # numpy draws low + (high - low) * u, which needs a finite width
             raise GraphInputError(
                 f"random attack: high - low must be finite, got low={low}, high={high}"
             )
-        self.low, self.high = float(low), float(high)
+        self.low, self.high = low, high
 
     def values(self, t, ctx):
         return ctx.rng.uniform(self.low, self.high, size=(ctx.n_adv, ctx.d))
@@ -310,7 +345,8 @@ class Split(Attack):
     def __init__(self, high: float = 5.0, low: float = -5.0, by: str = "current"):
         if by not in ("current", "initial"):
             raise GraphInputError(f"split attack: by must be current or initial, got {by!r}")
-        self.high, self.low, self.by = float(high), float(low), by
+        self.high, self.low = _number("split", "high", high), _number("split", "low", low)
+        self.by = by
 
     @property
     def adaptive(self) -> bool:  # type: ignore[override]
@@ -385,7 +421,13 @@ class CallableAttack(Attack):
         return self._per_edge
 
     def _shape(self, out: Any, rows: int, ctx: AttackContext, what: str) -> np.ndarray:
-        arr = np.asarray(out, dtype=float)
+        try:
+            arr = np.asarray(out, dtype=float)
+        except (TypeError, ValueError):
+            raise GraphInputError(
+                f"callable attack {self.spec()!r} returned {describe_value(out)}, expected "
+                f"numbers of shape ({rows}, {ctx.d}) {what}"
+            ) from None
         if arr.ndim == 1 and ctx.d == 1:
             arr = arr[:, None]
         if arr.shape != (rows, ctx.d):

@@ -86,6 +86,38 @@ def draw_adversaries(
     return np.sort(np.array(chosen, dtype=np.int64))
 
 
+def _check_int(name: str, v: Any, lo: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < lo:
+        raise GraphInputError(f"`{name}` must be an integer >= {lo}, got {v!r}")
+    return int(v)
+
+
+def _check_init_range(low: Any, high: Any) -> tuple[float, float]:
+    """``(init_low, init_high)`` as floats with ``low <= high`` and a finite width."""
+    out = []
+    for name, v in (("init_low", low), ("init_high", high)):
+        try:
+            if isinstance(v, str | bytes):
+                raise TypeError
+            f = float(v)
+        except (TypeError, ValueError):
+            raise GraphInputError(f"`{name}` must be a number, got {v!r}") from None
+        if not np.isfinite(f):
+            raise GraphInputError(f"`{name}` must be finite, got {v!r}")
+        out.append(f)
+    lo, hi = out
+    # numpy draws low + (high - low) * u, which needs a finite, non-negative width
+    if not np.isfinite(hi - lo):
+        raise GraphInputError(
+            f"`init_high - init_low` must be finite, got init_low={low!r}, init_high={high!r}"
+        )
+    if lo > hi:
+        raise GraphInputError(
+            f"`init_low` must be <= `init_high`, got init_low={low!r}, init_high={high!r}"
+        )
+    return lo, hi
+
+
 def _trial_rows(S, trials, attack, byz, color, n_adv, init_low, init_high, allow_any):
     rows = []
     for k, child in trials:
@@ -154,9 +186,9 @@ def run_trials(
     early_stop : bool
         Stop each trial once the spread is ``<= tol`` (default ``True``).
     init_low, init_high : float
-        Initial values are ``Uniform[init_low, init_high)``.
+        Initial values are ``Uniform[init_low, init_high)``; finite, ``init_low <= init_high``.
     executor : concurrent.futures.Executor, optional
-        Runs chunks of ``chunk_size`` trials in parallel; results keep trial order.
+        Runs chunks of ``chunk_size >= 1`` trials in parallel; results keep trial order.
     as_frame : bool, optional
         ``True``: a pandas DataFrame (error if pandas is missing); ``False``: a list of
         dicts; ``None``: a DataFrame when pandas is installed.
@@ -179,8 +211,13 @@ def run_trials(
     >>> [r["agreement"] for r in rows]
     [True, True, True]
     """
-    if isinstance(n_trials, bool) or not isinstance(n_trials, int | np.integer) or n_trials < 1:
-        raise GraphInputError(f"`n_trials` must be an integer >= 1, got {n_trials!r}")
+    n_trials = _check_int("n_trials", n_trials, 1)
+    chunk_size = _check_int("chunk_size", chunk_size, 1)
+    init_low, init_high = _check_init_range(init_low, init_high)
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise GraphInputError(
+            f"`executor` must be a concurrent.futures.Executor (with .submit), got {executor!r}"
+        )
     S = _make_setup(G, algorithm, F, model, steps, tol, weights, early_stop, False, color_attr)
     att = parse_attack(attack)
     byz = _resolve_byzantine(att, byzantine)
@@ -189,14 +226,14 @@ def run_trials(
         if adversary_color not in S.net.color_labels:
             raise GraphInputError(f"`adversary_color`: no node has color {adversary_color!r}")
         color = S.net.color_labels.index(adversary_color)
-    if n_adversaries is not None and (not isinstance(n_adversaries, int) or n_adversaries < 0):
-        raise GraphInputError(f"`n_adversaries` must be an integer >= 0, got {n_adversaries!r}")
+    if n_adversaries is not None:
+        n_adversaries = _check_int("n_adversaries", n_adversaries, 0)
     if n_adversaries is not None and S.model == "total" and n_adversaries > S.F:
         raise ThreatModelError(
             f"F-total model allows at most F={S.F} adversaries, got n_adversaries={n_adversaries}"
         )
     children = list(enumerate(_seed_sequence(seed).spawn(int(n_trials))))
-    args = (S, att, byz, color, n_adversaries, float(init_low), float(init_high), False)
+    args = (S, att, byz, color, n_adversaries, init_low, init_high, False)
     if executor is None:
         rows = _trial_rows(S, children, *args[1:])
     else:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from rescon.consensus.algorithms import Algorithm, get_algorithm
-from rescon.consensus.attacks import Attack, AttackContext, parse_attack
+from rescon.consensus.attacks import Attack, AttackContext, describe_value, parse_attack
 from rescon.consensus.result import SimulationResult
 from rescon.consensus.threat import (
     adversary_indices,
@@ -52,6 +52,32 @@ def _check_tol(tol: Any) -> float:
     return t
 
 
+def _check_dim(dim: Any) -> int | None:
+    if dim is None:
+        return None
+    if isinstance(dim, bool) or not isinstance(dim, int | np.integer) or dim < 1:
+        raise GraphInputError(f"`dim` must be an integer >= 1, got {dim!r}")
+    return int(dim)
+
+
+def _labelled_init(init: Any) -> dict | None:
+    """A pandas Series / DataFrame given as ``init`` as ``label -> value``, else ``None``.
+
+    Such objects carry node labels in their index; reading them by position would silently
+    give each node the value meant for another when the index is not in node order."""
+    if isinstance(init, np.ndarray) or not (hasattr(init, "index") and hasattr(init, "items")):
+        return None
+    index = list(init.index)
+    seen: set = set()
+    for lab in index:
+        if lab in seen:
+            raise GraphInputError(f"`init`: node {lab!r} appears twice in the index")
+        seen.add(lab)
+    if getattr(init, "ndim", 1) == 1:
+        return dict(init.items())
+    return dict(zip(index, np.asarray(init.to_numpy()), strict=True))
+
+
 def _seed_sequence(seed: Any) -> np.random.SeedSequence:
     if isinstance(seed, np.random.SeedSequence):
         return seed
@@ -68,18 +94,22 @@ def _seed_sequence(seed: Any) -> np.random.SeedSequence:
 def resolve_init(net: Network, init: Any, dim: int | None, rng: np.random.Generator) -> np.ndarray:
     """Initial values as a float64 ``(n, d)`` array.
 
-    Nodes without a value draw ``Uniform[0, 1)`` from ``rng``; all values must be finite.
+    ``init`` is ``None``, a mapping ``label -> value`` (a pandas Series or DataFrame counts as
+    one, by its index), or an ``(n,)`` / ``(n, d)`` array in node order. Nodes without a
+    value draw ``Uniform[0, 1)`` from ``rng``; all values must be finite.
     """
     n = net.n
+    dim = _check_dim(dim)
+    labelled = _labelled_init(init)
+    if labelled is not None:
+        init = labelled
     if init is not None and not isinstance(init, Mapping):
-        arr = np.asarray(init, dtype=float) if not isinstance(init, str) else None
-        if arr is None or arr.ndim not in (1, 2):
-            raise GraphInputError(
-                "`init` must be a mapping node -> value or an (n,) / (n, d) array"
-            )
+        arr = _init_array(init)
         if arr.shape[0] != n:
             raise GraphInputError(f"`init` has {arr.shape[0]} values for a graph of {n} nodes")
         arr = arr.reshape(n, -1)
+        if arr.shape[1] == 0:
+            raise GraphInputError("`init` has 0 columns; each node needs at least one value")
         if dim is not None and arr.shape[1] != dim:
             raise GraphInputError(f"`init` has dimension {arr.shape[1]} but dim={dim}")
         bad = np.nonzero(~np.isfinite(arr).all(axis=1))[0]
@@ -89,12 +119,12 @@ def resolve_init(net: Network, init: Any, dim: int | None, rng: np.random.Genera
                 f"`init` value for node {net.labels[i]!r} is not finite ({arr[i].tolist()})"
             )
         return np.ascontiguousarray(arr, dtype=np.float64)
-    d = 1 if dim is None else int(dim)
-    if init:
-        first = next(iter(init.values()))
-        d = int(np.size(first)) if dim is None else d
-    if d < 1:
-        raise GraphInputError(f"`dim` must be >= 1, got {dim}")
+    d = 1 if dim is None else dim
+    if init and dim is None:
+        lab, first = next(iter(init.items()))
+        d = int(np.size(first))
+        if d < 1:
+            raise GraphInputError(f"`init` value for node {lab!r} is empty")
     x = rng.uniform(0.0, 1.0, size=(n, d))
     for lab, val in (init or {}).items():
         try:
@@ -113,6 +143,36 @@ def resolve_init(net: Network, init: Any, dim: int | None, rng: np.random.Genera
             raise GraphInputError(f"`init` value for node {lab!r} is not finite ({val!r})")
         x[i] = v
     return x
+
+
+def _init_array(init: Any) -> np.ndarray:
+    """``init`` given in node order as a float array of 1 or 2 dimensions."""
+    shape_msg = (
+        "`init` must be a mapping node -> value or an (n,) / (n, d) array of numbers in node order"
+    )
+    # a set has no order, so there is no node order to read it in
+    if isinstance(init, str | bytes | set | frozenset):
+        raise GraphInputError(f"{shape_msg}, got {type(init).__name__}")
+    try:
+        raw = np.asarray(init)
+    except ValueError:
+        raise GraphInputError(f"{shape_msg}; rows of different lengths") from None
+    if raw.dtype.kind not in "biuf":
+        raise GraphInputError(f"{shape_msg}, got values of type {raw.dtype}")
+    if raw.ndim not in (1, 2):
+        raise GraphInputError(f"{shape_msg}, got {raw.ndim} dimensions")
+    return raw.astype(np.float64)
+
+
+def _weight_value(lab: Hashable, lab2: Hashable, w: Any) -> float:
+    bad = GraphInputError(f"weights: node {lab!r} gives a non-numeric weight {w!r} to {lab2!r}")
+    # float("0.5") would parse, but text in a weights table is a misplaced value, not a weight
+    if isinstance(w, str | bytes):
+        raise bad
+    try:
+        return float(w)
+    except (TypeError, ValueError):
+        raise bad from None
 
 
 def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -139,20 +199,26 @@ def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]
                 i = net.index_of(lab)
             except GraphInputError:
                 raise GraphInputError(f"weights: unknown node {lab!r}") from None
+            if not isinstance(row, Mapping):
+                raise GraphInputError(
+                    f"weights: row of node {lab!r} must be a mapping node -> weight, "
+                    f"got {type(row).__name__}"
+                )
             nb = {int(j): k for k, j in enumerate(net.in_neighbors(i))}
             base = int(net.indptr[i])
-            for lab2, w in dict(row).items():
+            for lab2, w in row.items():
                 try:
                     j = net.index_of(lab2)
                 except GraphInputError:
                     raise GraphInputError(
                         f"weights: row of {lab!r} names unknown node {lab2!r}"
                     ) from None
+                w = _weight_value(lab, lab2, w)
                 if j == i:
-                    w_self[i] = float(w)
+                    w_self[i] = w
                 elif j in nb:
-                    w_edge[base + nb[j]] = float(w)
-                elif float(w) != 0.0:
+                    w_edge[base + nb[j]] = w
+                elif w != 0.0:
                     raise GraphInputError(
                         f"weights: node {lab!r} gives weight {w} to {lab2!r}, which is not an "
                         f"in-neighbour"
@@ -196,6 +262,19 @@ def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]
         i = int(off_one[0])
         raise GraphInputError(f"weights: row of node {net.labels[i]!r} sums to {sums[i]}, not 1")
     return np.ascontiguousarray(w_edge), np.ascontiguousarray(w_self)
+
+
+def _attack_array(out: Any, shape: tuple[int, ...], attack: Attack, what: str) -> np.ndarray:
+    """What an attack returned, as float64 of ``shape``, or an error saying what it was.
+
+    The built-in attacks always fit; this catches user subclasses before numpy does."""
+    try:
+        return np.asarray(out, dtype=np.float64).reshape(shape)
+    except (TypeError, ValueError):
+        raise GraphInputError(
+            f"attack {attack.spec()!r}: {what} must return numbers of shape {shape}, "
+            f"got {describe_value(out)}"
+        ) from None
 
 
 def _sanitize(a: np.ndarray) -> np.ndarray:
@@ -323,10 +402,19 @@ def _execute(
             ov, ctx.edge_sender, ctx.edge_receiver, ctx.edge_adv_pos = _byz_edges(
                 indptr, indices, is_adv, active, adv
             )
-            edge_sched = _sanitize(attack.edge_schedule(steps, ctx).reshape(steps + 1, -1, d))
+            edge_sched = _sanitize(
+                _attack_array(
+                    attack.edge_schedule(steps, ctx),
+                    (steps + 1, ctx.edge_sender.size, d),
+                    attack,
+                    "edge_schedule()",
+                )
+            )
         else:
             ov, edge_sched = _EMPTY_I, np.zeros((steps + 1, 0, d))
-        raw = np.asarray(attack.schedule(steps, ctx), dtype=float).reshape(steps + 1, adv.size, d)
+        raw = _attack_array(
+            attack.schedule(steps, ctx), (steps + 1, adv.size, d), attack, "schedule()"
+        )
         last, vstep, vnode = K.msr_run(
             x0,
             adv,
@@ -370,7 +458,7 @@ def _execute(
                 traj[t] = x
             last = t
             ctx.x = x
-            raw[t] = np.asarray(attack.values(t, ctx), dtype=float).reshape(adv.size, d)
+            raw[t] = _attack_array(attack.values(t, ctx), (adv.size, d), attack, "values()")
             if t == steps or (S.early_stop and s <= S.tol):
                 break
             if S.tv is not None:
@@ -392,7 +480,14 @@ def _execute(
                 if S.tv is not None or static_byz is None:
                     static_byz = _byz_edges(indptr, indices, is_adv, active, adv)
                 ov, ctx.edge_sender, ctx.edge_receiver, ctx.edge_adv_pos = static_byz
-                ev = _sanitize(np.asarray(attack.edge_values(t, ctx), dtype=float).reshape(-1, d))
+                ev = _sanitize(
+                    _attack_array(
+                        attack.edge_values(t, ctx),
+                        (ctx.edge_sender.size, d),
+                        attack,
+                        "edge_values()",
+                    )
+                )
             else:
                 ov, ev = _EMPTY_I, np.zeros((0, d))
             hit = ecol_cache.get(id(indices))
@@ -518,9 +613,10 @@ def simulate(
         Number of rounds, ``>= 1``.
     seed : int, SeedSequence or None
         Seeds the initial values that ``init`` leaves out and random attacks.
-    init : mapping or array, optional
-        ``node -> value`` (others ``Uniform[0, 1)`` from the seed) or an ``(n,)`` /
-        ``(n, d)`` array in node order; values must be finite.
+    init : mapping, pandas Series / DataFrame, or array, optional
+        ``node -> value`` (others ``Uniform[0, 1)`` from the seed; a Series or DataFrame is
+        read by its index labels, like a mapping) or an ``(n,)`` / ``(n, d)`` array in node
+        order; values must be finite.
     tol : float
         Agreement threshold on the spread of the normal values.
     weights : array (n, n), scipy sparse, mapping, or None
@@ -536,7 +632,7 @@ def simulate(
     early_stop : bool
         Stop at the first step whose spread is ``<= tol``; trajectories are then truncated.
     dim : int, optional
-        State dimension ``d`` when ``init`` does not fix it (vector states are filtered
+        State dimension ``d >= 1`` when ``init`` does not fix it (vector states are filtered
         coordinate-wise).
     keep_trajectories : bool
         Store the ``(steps+1, n[, d])`` trajectories (disable for very large runs).

@@ -7,7 +7,14 @@ from typing import Any
 
 import numpy as np
 
+from rescon.errors import GraphInputError
+
 __all__ = ["SimulationResult"]
+
+_NO_TRAJECTORIES = (
+    "the run kept no trajectories: simulate again with keep_trajectories=True "
+    "(CLI: --save or --plot)"
+)
 
 
 def _num(v: Any) -> Any:
@@ -61,6 +68,9 @@ class SimulationResult:
     steps, steps_run : int
         Rounds requested and rounds run (fewer with ``early_stop``; then the trajectories
         are truncated after the first step whose spread is ``<= tol``).
+
+    Every array attribute is read-only (``.copy()`` for a writable one), so a result cannot
+    be changed behind the verdicts computed from it.
     """
 
     trajectories: np.ndarray | None
@@ -88,6 +98,19 @@ class SimulationResult:
     tol: float
     dim: int = 1
     notes: tuple[str, ...] = field(default=())
+
+    def __post_init__(self):
+        for name, value in vars(self).items():
+            if isinstance(value, np.ndarray):
+                # a view, so an array handed in by the caller keeps its own flags
+                ro = value.view()
+                ro.setflags(write=False)
+                object.__setattr__(self, name, ro)
+
+    def _trajectories(self) -> np.ndarray:
+        if self.trajectories is None:
+            raise GraphInputError(_NO_TRAJECTORIES)
+        return self.trajectories
 
     # ------------------------------------------------------------------ exports
     def to_dict(self, *, trajectories: bool = False) -> dict[str, Any]:
@@ -126,18 +149,18 @@ class SimulationResult:
         """
         from rescon.errors import require
 
+        self._trajectories()
         pd = require("pandas", "data")
-        if self.trajectories is None:
-            raise ValueError("the run kept no trajectories (keep_trajectories=False)")
         steps = np.arange(self.trajectories.shape[0])
         if self.trajectories.ndim == 2:
-            df = pd.DataFrame(self.trajectories, columns=list(self.labels))
+            # copy: the DataFrame is the caller's to edit, the result's array is read-only
+            df = pd.DataFrame(self.trajectories, columns=list(self.labels), copy=True)
         else:
             T, n, d = self.trajectories.shape
             cols = pd.MultiIndex.from_tuples(
                 [(lab, c) for lab in self.labels for c in range(d)], names=["node", "coordinate"]
             )
-            df = pd.DataFrame(self.trajectories.reshape(T, n * d), columns=cols)
+            df = pd.DataFrame(self.trajectories.reshape(T, n * d), columns=cols, copy=True)
         df.index = pd.Index(steps, name="step")
         return df
 
@@ -145,12 +168,9 @@ class SimulationResult:
         """Write the trajectories as CSV, atomically: a header ``step,<label>,...``, then one
         row per step (step 0 = the initial values); an empty field is NaN (a Byzantine
         adversary's column). Scalar states only."""
-        from rescon.errors import GraphInputError
         from rescon.io import atomic_write
 
-        traj = self.trajectories
-        if traj is None:
-            raise ValueError("the run kept no trajectories (keep_trajectories=False)")
+        traj = self._trajectories()
         if traj.ndim != 2:
             raise GraphInputError("CSV export handles scalar states only; use to_pandas()")
         lines = [",".join(["step", *(_csv_field(str(lab)) for lab in self.labels)])]
@@ -163,6 +183,7 @@ class SimulationResult:
         """Plot the trajectories (see :func:`rescon.plotting.trajectories.plot_trajectories`)."""
         from rescon.plotting.trajectories import plot_trajectories
 
+        self._trajectories()
         return plot_trajectories(self, ax=ax, **kwargs)
 
     def __repr__(self) -> str:

@@ -34,14 +34,12 @@ def parse_model(model: str) -> str:
 
 
 def check_F(F) -> int:
-    """``F`` as a non-negative int or ``GraphInputError`` naming it."""
+    """``F`` as a non-negative int or ``GraphInputError`` naming it.
+
+    Python and numpy integers only: ``"2"`` or ``2.0`` are refused rather than converted, and
+    so are bools (``True`` would otherwise pass as ``F = 1``)."""
     if isinstance(F, bool) or not isinstance(F, int | np.integer):
-        try:
-            if float(F) != int(F):
-                raise ValueError
-            F = int(F)
-        except (TypeError, ValueError, OverflowError):
-            raise GraphInputError(f"`F` must be a non-negative integer, got {F!r}") from None
+        raise GraphInputError(f"`F` must be a non-negative integer, got {F!r}")
     if F < 0:
         raise GraphInputError(f"`F` must be >= 0, got {F}")
     return int(F)

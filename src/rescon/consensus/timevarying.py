@@ -9,9 +9,10 @@ set of the first (``base``) graph; colors stay with the nodes and are taken from
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
+import networkx as nx
 import numpy as np
 
 from rescon.errors import GraphInputError
@@ -53,6 +54,14 @@ class TimeVaryingNetwork:
             self._fn: Callable[[int], Any] | None = graphs
             self._seq: list[Network] = []
         else:
+            # a single graph is not a sequence (a networkx graph iterates over its nodes)
+            if isinstance(graphs, Network | nx.Graph | str | bytes) or not isinstance(
+                graphs, Iterable
+            ):
+                raise GraphInputError(
+                    "time-varying network: `graphs` must be a sequence of graphs or a callable "
+                    f"t -> graph, got {type(graphs).__name__}; wrap one graph in a list"
+                )
             seq = list(graphs)
             if not seq:
                 raise GraphInputError("time-varying network: `graphs` is empty")

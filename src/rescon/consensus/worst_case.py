@@ -22,8 +22,9 @@ in ``[0, 1]`` and sums of non-negative numbers never drop below 0.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -45,8 +46,8 @@ class WorstCase:
     ----------
     adversaries : tuple
         Labels of the malicious nodes (the valid nodes of ``S1 ∪ S2``; may be empty).
-    init : dict
-        ``label -> initial value`` for every node.
+    init : mapping
+        ``label -> initial value`` for every node (read-only; ``dict(wc.init)`` for a copy).
     attack : Hold
         Adversaries keep their initial values.
     S1, S2 : tuple
@@ -63,7 +64,7 @@ class WorstCase:
     """
 
     adversaries: tuple
-    init: dict
+    init: Mapping[Hashable, float]
     attack: Hold
     S1: tuple
     S2: tuple
@@ -74,17 +75,33 @@ class WorstCase:
     notion: str
     one_color: bool
 
-    def simulate(self, G: Any, *, steps: int = 500, **kwargs):
-        """Run :func:`rescon.consensus.simulate` with this attack on ``G`` (model F-total)."""
+    def __post_init__(self):
+        # frozen fields, but a dict inside would still let a caller change the attack
+        object.__setattr__(self, "init", MappingProxyType(dict(self.init)))
+
+    def simulate(self, G: Any, *, steps: int = 500, model: str = "total", **kwargs):
+        """Run :func:`rescon.consensus.simulate` with this attack on ``G``.
+
+        The attack is built for the F-total model, but its at most ``F`` adversaries meet
+        F-local too, so ``model="local"`` runs the same attack. The parameters that define
+        the attack (``algorithm``, ``F``, ``adversaries``, ``attack``, ``init``) are fixed;
+        the other keywords of :func:`~rescon.consensus.simulate` pass through.
+        """
         from rescon.consensus.engine import simulate
 
+        fixed = sorted(set(kwargs) & {"algorithm", "F", "adversaries", "attack", "init"})
+        if fixed:
+            raise GraphInputError(
+                f"WorstCase.simulate: `{fixed[0]}` is fixed by the worst-case attack; call "
+                f"rescon.simulate directly to change it"
+            )
         kwargs.setdefault("allow_any_adversaries", not self.one_color)
         return simulate(
             G,
             algorithm=self.algorithm,
             F=self.F,
             adversaries=self.adversaries,
-            model="total",
+            model=model,
             attack=self.attack,
             init=self.init,
             steps=steps,
@@ -143,9 +160,9 @@ def worst_case_attack(
     a, b : float
         Values held by ``S1`` and ``S2`` (``a < b``); the others start evenly spaced in
         ``(a, b)``.
-    certificate : (S1, S2) or Certificate, optional
-        A violating pair in user labels; by default the robustness engine finds one
-        (``rescon.robustness.api.is_robust``).
+    certificate : (S1, S2), {"S1": [...], "S2": [...]} or Certificate, optional
+        A violating pair in user labels (the forms ``rescon.verify_certificate`` accepts); by
+        default the robustness engine finds one (``rescon.robustness.api.is_robust``).
     method, time_limit
         Passed to the engine.
 
@@ -157,6 +174,9 @@ def worst_case_attack(
 
     Raises
     ------
+    GraphInputError
+        A given ``certificate`` is malformed, names unknown nodes, or does not violate the
+        notion.
     SolverError
         The engine could not decide within the time limit, or returned a pair that does not
         violate the notion.
@@ -193,13 +213,20 @@ def worst_case_attack(
             raise SolverError(
                 f"could not decide ({r},{r})-robustness ({notion}) within the time limit"
             )
-        S1l, S2l = res.certificate.S1, res.certificate.S2
-    elif hasattr(certificate, "S1"):
-        S1l, S2l = certificate.S1, certificate.S2
+        S1l: Iterable[Hashable] = res.certificate.S1
+        S2l: Iterable[Hashable] = res.certificate.S2
     else:
-        S1l, S2l = certificate
-    S1 = {net.index_of(x) for x in S1l}
-    S2 = {net.index_of(x) for x in S2l}
+        from rescon.robustness.api import _certificate_sets
+
+        S1l, S2l = _certificate_sets(certificate)
+    S1: set[int] = set()
+    S2: set[int] = set()
+    for side, labels in ((S1, S1l), (S2, S2l)):
+        for x in labels:
+            try:
+                side.add(net.index_of(x))
+            except GraphInputError:
+                raise GraphInputError(f"certificate: unknown node {x!r}") from None
     if not S1 or not S2 or S1 & S2:
         raise GraphInputError("certificate: S1 and S2 must be non-empty and disjoint")
     X = valid_nodes(net, S1, r, colored) + valid_nodes(net, S2, r, colored)
@@ -211,8 +238,11 @@ def worst_case_attack(
         or all(v in X for v in S1)
         or all(v in X for v in S2)
     ):
-        raise SolverError(
-            f"the pair S1={sorted(map(str, S1l))}, S2={sorted(map(str, S2l))} does not violate "
+        # a pair the user gave is their input; one from the engine is the engine's fault
+        err = SolverError if certificate is None else GraphInputError
+        where = "" if certificate is None else "certificate: "
+        raise err(
+            f"{where}the pair S1={sorted(map(str, S1l))}, S2={sorted(map(str, S2l))} does not violate "
             f"({r},{r})-robustness ({notion})"
         )
     init: dict[Hashable, float] = {}

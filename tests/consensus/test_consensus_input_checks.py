@@ -1,0 +1,227 @@
+"""Input checks at the simulator's doors: user mistakes give one-line rescon errors naming the
+parameter, and labelled or numpy inputs are read the way the user meant."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from rescon.consensus import (
+    CallableAttack,
+    Constant,
+    Extremes,
+    Oscillating,
+    Ramp,
+    RandomAttack,
+    Split,
+    TimeVaryingNetwork,
+    run_trials,
+    simulate,
+    worst_case_attack,
+)
+from rescon.errors import GraphInputError, ResconError
+from rescon.network import as_network
+from rescon.robustness.results import Certificate
+
+K4, K5 = nx.complete_graph(4), nx.complete_graph(5)
+P2 = nx.path_graph(2)
+
+
+def pendant_k4():
+    # K4 plus node 4 hanging off node 0: ({4, 0}, {1, 2, 3}) violates (2, 2)-robustness
+    G = nx.complete_graph(4)
+    G.add_edge(4, 0)
+    return G
+
+
+def _sim(G=K5, **kw):
+    return lambda: simulate(G, **{"F": 1, "steps": 2, **kw})
+
+
+def _trials(**kw):
+    return lambda: run_trials(K5, **{"F": 1, "n_trials": 2, "steps": 2, "as_frame": False, **kw})
+
+
+def _no_trajectories():
+    return simulate(K5, F=1, steps=2, keep_trajectories=False)
+
+
+class _NoExecutor:
+    pass
+
+
+BAD_INPUTS = {
+    # 1. dim and empty state
+    "dim-text": (_sim(dim="a"), "`dim` must be an integer >= 1, got 'a'"),
+    "dim-float": (_sim(dim=2.7), "`dim` must be an integer >= 1, got 2.7"),
+    "dim-bool": (_sim(dim=True), "`dim` must be an integer >= 1"),
+    "dim-zero": (_sim(dim=0), "`dim` must be an integer >= 1, got 0"),
+    "init-0-columns": (_sim(K4, init=np.zeros((4, 0))), "`init` has 0 columns"),
+    "init-empty-value": (_sim(K4, init={0: []}), "`init` value for node 0 is empty"),
+    # 2. init that is no array of numbers
+    "init-ragged": (_sim(K4, init=[[1.0], [1.0, 2.0], 3.0, 4.0]), "`init` must be"),
+    "init-strings": (_sim(K4, init=["a", "b", "c", "d"]), "`init` must be"),
+    "init-set": (_sim(K4, init={1.0, 2.0, 3.0, 4.0}), "`init` must be"),
+    # 4. weights mapping
+    "weight-text": (
+        _sim(P2, F=0, weights={0: {0: "x", 1: 0.5}, 1: {0: 0.5, 1: 0.5}}),
+        "node 0 gives a non-numeric weight 'x'",
+    ),
+    "weight-row-not-mapping": (
+        _sim(P2, F=0, weights={0: 0.5, 1: {0: 0.5, 1: 0.5}}),
+        "row of node 0 must be a mapping",
+    ),
+    # 5. F
+    "F-text": (_sim(F="2"), "`F` must be a non-negative integer, got '2'"),
+    "F-bool": (_sim(F=True), "`F` must be a non-negative integer, got True"),
+    # 6. batches
+    "init-low-above-high": (
+        _trials(init_low=5, init_high=1),
+        "`init_low` must be <= `init_high`",
+    ),
+    "init-low-nan": (_trials(init_low=np.nan), "`init_low` must be finite"),
+    "init-high-text": (_trials(init_high="x"), "`init_high` must be a number"),
+    "chunk-size-zero": (
+        _trials(chunk_size=0, executor=_NoExecutor()),
+        "`chunk_size` must be an integer >= 1, got 0",
+    ),
+    "executor-without-submit": (_trials(executor=_NoExecutor()), "`executor` must be"),
+    "n-adversaries-float": (_trials(n_adversaries=1.5), "`n_adversaries` must be an integer"),
+    # 7. attack parameters
+    "extremes-high": (lambda: Extremes(high="abc"), "extremes attack: `high` must be a number"),
+    "oscillating-period": (
+        lambda: Oscillating(period="x"),
+        "oscillating attack: `period` must be a number",
+    ),
+    "ramp-rate": (lambda: Ramp(rate=[1, 2]), "ramp attack: `rate` must be a number"),
+    "random-low": (lambda: RandomAttack(low="a"), "random attack: `low` must be a number"),
+    "split-high": (lambda: Split(high=None), "split attack: `high` must be a number"),
+    "constant-text": (lambda: Constant("abc"), "constant attack: `value` must be a number"),
+    "constant-seq": (lambda: Constant(["a", 1]), "constant attack: `value` must be a number"),
+    "constant-map": (lambda: Constant({0: "a"}), "constant attack: `value[0]` must be"),
+    "callable-returns-text": (
+        _sim(adversaries=[0], attack=CallableAttack(lambda t, c: ["x"] * c.n_adv)),
+        "callable attack 'callable:<lambda>' returned ['x']",
+    ),
+    # 8. a single graph for a sequence
+    "tv-one-network": (lambda: TimeVaryingNetwork(as_network(K5)), "wrap one graph in a list"),
+    "tv-one-nx-graph": (lambda: TimeVaryingNetwork(K5), "wrap one graph in a list"),
+    # 9. user certificates
+    "certificate-not-violating": (
+        lambda: worst_case_attack(nx.complete_graph(6), 1, certificate=([0], [1])),
+        "certificate: the pair S1=['0'], S2=['1'] does not violate (2,2)-robustness",
+    ),
+    "certificate-unknown-node": (
+        lambda: worst_case_attack(K5, 1, certificate=([0], [99])),
+        "certificate: unknown node 99",
+    ),
+    # 10. the attack's own parameters
+    "worst-case-fixed-F": (
+        lambda: worst_case_attack(pendant_k4(), 1, certificate=([4, 0], [1, 2, 3])).simulate(
+            pendant_k4(), F=2
+        ),
+        "`F` is fixed by the worst-case attack",
+    ),
+    # 11. exports without trajectories
+    "to-pandas-no-trajectories": (
+        lambda: _no_trajectories().to_pandas(),
+        "keep_trajectories=True",
+    ),
+    "to-csv-no-trajectories": (
+        lambda: _no_trajectories().to_csv("unused.csv"),
+        "keep_trajectories=True",
+    ),
+    "plot-no-trajectories": (lambda: _no_trajectories().plot(), "keep_trajectories=True"),
+}
+
+
+@pytest.mark.parametrize(("call", "needle"), BAD_INPUTS.values(), ids=BAD_INPUTS.keys())
+def test_user_mistake_is_one_line_rescon_error_naming_it(call, needle):
+    """Each mistake raises GraphInputError (a ResconError and ValueError), not a numpy or
+    Python traceback, with a single-line message naming the parameter at fault."""
+    with pytest.raises(GraphInputError) as info:
+        call()
+    msg = str(info.value)
+    assert isinstance(info.value, ResconError)
+    assert needle in msg, msg
+    assert "\n" not in msg
+
+
+def test_numpy_integers_are_accepted_where_ints_are():
+    """``F``, ``dim``, ``n_adversaries`` and ``chunk_size`` take numpy integers like ints."""
+    r = simulate(K5, F=np.int64(1), dim=np.int32(2), steps=2, seed=0)
+    assert r.F == 1 and r.dim == 2 and r.trajectories.shape == (3, 5, 2)
+    rows = run_trials(
+        K5, F=np.int64(2), n_adversaries=np.int64(2), chunk_size=np.int64(1), n_trials=2,
+        steps=2, as_frame=False,
+    )  # fmt: skip
+    assert [row["n_adversaries"] for row in rows] == [2, 2]
+
+
+def test_pandas_init_is_read_by_index_labels():
+    """A Series (or DataFrame) is matched to nodes by its index, like an init dict, not by
+    position: a reversed index gives node 6 the first value."""
+    pd = pytest.importorskip("pandas")
+    G = nx.complete_graph(7)
+    s = pd.Series(np.arange(7.0), index=range(6, -1, -1))
+    r = simulate(G, F=0, init=s, steps=1)
+    np.testing.assert_array_equal(r.trajectories[0], np.arange(7.0)[::-1])
+    part = simulate(G, F=0, init=pd.Series({3: 9.0}), steps=1, seed=1)
+    assert part.trajectories[0, 3] == 9.0
+    df = pd.DataFrame(np.arange(14.0).reshape(7, 2), index=range(6, -1, -1))
+    v = simulate(G, F=0, init=df, steps=1)
+    np.testing.assert_array_equal(v.trajectories[0, 0], [12.0, 13.0])
+    with pytest.raises(GraphInputError, match="node 1 appears twice"):
+        simulate(G, F=0, init=pd.Series([0.0, 1.0], index=[1, 1]), steps=1)
+    with pytest.raises(GraphInputError, match="unknown node 'q'"):
+        simulate(G, F=0, init=pd.Series({"q": 1.0}), steps=1)
+
+
+@pytest.mark.parametrize(
+    "certificate",
+    [
+        ([4, 0], [1, 2, 3]),
+        {"S1": [4, 0], "S2": [1, 2, 3]},
+        Certificate((0, 4), (1, 2, 3)),
+    ],
+    ids=["pair", "mapping", "Certificate"],
+)
+def test_worst_case_accepts_every_certificate_form(certificate):
+    """worst_case_attack takes the certificate forms verify_certificate accepts and builds
+    the same attack from each (Theorem 1a, necessity: node 0 is the one valid node)."""
+    wc = worst_case_attack(pendant_k4(), 1, certificate=certificate)
+    assert wc.adversaries == (0,) and wc.S1 == (0, 4) and wc.S2 == (1, 2, 3)
+
+
+def test_worst_case_runs_under_the_local_model_too():
+    """Its at most F adversaries meet F-local as well, so model="local" runs the same attack
+    and still blocks consensus."""
+    G = pendant_k4()
+    wc = worst_case_attack(G, 1, certificate=([4, 0], [1, 2, 3]))
+    local = wc.simulate(G, model="local", steps=30)
+    total = wc.simulate(G, steps=30)
+    assert local.model == "local" and not local.agreement
+    np.testing.assert_array_equal(local.trajectories, total.trajectories)
+
+
+def test_results_and_worst_case_init_are_read_only():
+    """Returned arrays (and WorstCase.init) cannot be changed in place; the caller's own
+    array handed to SimulationResult keeps its flags."""
+    r = simulate(K5, F=1, adversaries=[0], steps=3, dim=2, seed=0)
+    for name in ("trajectories", "spread", "normal_mask", "normal_min", "initial_max"):
+        arr = getattr(r, name)
+        assert not arr.flags.writeable, name
+        with pytest.raises(ValueError, match="read-only"):
+            arr[...] = 0
+    s = simulate(K5, F=1, steps=3, seed=0, early_stop=True, tol=1.0)
+    assert not s.trajectories.flags.writeable and not s.spread.flags.writeable
+    mine = np.zeros(4)
+    copy = dataclasses.replace(s, spread=mine)
+    assert mine.flags.writeable and not copy.spread.flags.writeable
+    wc = worst_case_attack(pendant_k4(), 1, certificate=([4, 0], [1, 2, 3]))
+    with pytest.raises(TypeError):
+        wc.init[4] = 0.5  # type: ignore[index]
+    assert dict(wc.init)[4] == 0.0
