@@ -50,9 +50,7 @@ def plot_trajectories(
     require("matplotlib", "plot")
     from matplotlib.figure import Figure
 
-    if result.trajectories is None:
-        raise ValueError("the run kept no trajectories (keep_trajectories=False)")
-    traj = result.trajectories
+    traj = result._trajectories()  # a one-line error saying how to keep them
     if traj.ndim == 3:
         traj = traj[:, :, coordinate]
     if ax is None:
