@@ -253,14 +253,13 @@ def test_import_is_light():
     assert out.stdout.strip() == "False"
 
 
-@pytest.mark.parametrize("bad", ["3", float("inf"), float("nan"), 2.5, True])
+@pytest.mark.parametrize("bad", ["3", 3.0, float("inf"), float("nan"), 2.5, True])
 def test_parameters_must_be_integers(bad):
-    """r given as text, inf, NaN, a fraction or a bool is a one-line error; 3.0 and numpy
-    ints are accepted."""
+    """r given as text, a float (even 3.0, as F), inf, NaN or a bool is a one-line error;
+    numpy ints are accepted."""
     K5 = nx.complete_graph(5)
     with pytest.raises(GraphInputError, match="`r` must be"):
         api.is_robust(K5, "classic_r", r=bad)
-    assert api.is_robust(K5, "classic_r", r=3.0).holds
     assert api.is_robust(K5, "classic_r", r=np.int64(3)).holds
 
 

@@ -21,7 +21,6 @@ so that every certificate the engines return can be re-checked independently of 
 
 from __future__ import annotations
 
-import math
 import numbers
 from collections.abc import Hashable, Iterable
 from enum import Enum
@@ -78,12 +77,9 @@ def check_params(notion: Notion, r: Any, s: Any) -> tuple[int, int]:
         if val is None:
             raise GraphInputError(f"`{name}` is required for notion {notion.value!r}")
         if isinstance(val, bool) or not isinstance(val, numbers.Integral):
-            # 3.0 is 3; "3", 2.5, inf and NaN are not parameters
-            ok = isinstance(val, numbers.Real) and not isinstance(val, bool)
-            ok = ok and math.isfinite(float(val)) and float(val) == int(val)
-            if not ok:
-                raise GraphInputError(f"`{name}` must be a positive integer, got {val!r}")
-            val = int(val)
+            # Python and numpy integers only, as for F: "3", 3.0, inf and NaN are refused
+            # rather than converted (True would otherwise pass as 1)
+            raise GraphInputError(f"`{name}` must be a positive integer, got {val!r}")
         if val < 1:
             raise GraphInputError(f"`{name}` must be >= 1, got {val}")
         out.append(int(val))
