@@ -140,16 +140,20 @@ def describe_value(out: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _number(attack: str, param: str, v: Any) -> float:
-    """``v`` as a float, or an error naming the attack and the parameter."""
-    bad = GraphInputError(f"{attack} attack: `{param}` must be a number, got {v!r}")
-    # float("5") would pass, but text here is almost always a misplaced argument
+def as_number(v: Any, message: str) -> float:
+    """``v`` as a float, or ``GraphInputError(message)``. Text is refused although
+    ``float("5")`` would parse it: in a parameter or a weights table it is almost always a
+    misplaced argument."""
     if isinstance(v, str | bytes):
-        raise bad
+        raise GraphInputError(message)
     try:
         return float(v)
     except (TypeError, ValueError):
-        raise bad from None
+        raise GraphInputError(message) from None
+
+
+def _number(attack: str, param: str, v: Any) -> float:
+    return as_number(v, f"{attack} attack: `{param}` must be a number, got {v!r}")
 
 
 def _per_series(ts: np.ndarray, per_t: np.ndarray, ctx: AttackContext) -> np.ndarray:

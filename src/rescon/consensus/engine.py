@@ -18,7 +18,13 @@ from typing import Any
 import numpy as np
 
 from rescon.consensus.algorithms import Algorithm, get_algorithm
-from rescon.consensus.attacks import Attack, AttackContext, describe_value, parse_attack
+from rescon.consensus.attacks import (
+    Attack,
+    AttackContext,
+    as_number,
+    describe_value,
+    parse_attack,
+)
 from rescon.consensus.result import SimulationResult
 from rescon.consensus.threat import (
     adversary_indices,
@@ -164,17 +170,6 @@ def _init_array(init: Any) -> np.ndarray:
     return raw.astype(np.float64)
 
 
-def _weight_value(lab: Hashable, lab2: Hashable, w: Any) -> float:
-    bad = GraphInputError(f"weights: node {lab!r} gives a non-numeric weight {w!r} to {lab2!r}")
-    # float("0.5") would parse, but text in a weights table is a misplaced value, not a weight
-    if isinstance(w, str | bytes):
-        raise bad
-    try:
-        return float(w)
-    except (TypeError, ValueError):
-        raise bad from None
-
-
 def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]:
     """User weights as ``(w_edge aligned with the CSR, w_self)``; empty arrays = uniform.
 
@@ -213,7 +208,9 @@ def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]
                     raise GraphInputError(
                         f"weights: row of {lab!r} names unknown node {lab2!r}"
                     ) from None
-                w = _weight_value(lab, lab2, w)
+                w = as_number(
+                    w, f"weights: node {lab!r} gives a non-numeric weight {w!r} to {lab2!r}"
+                )
                 if j == i:
                     w_self[i] = w
                 elif j in nb:
