@@ -25,6 +25,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from rescon._checks import as_number
 from rescon.errors import GraphInputError
 
 __all__ = [
@@ -138,18 +139,6 @@ def describe_value(out: Any) -> str:
     """A short one-line ``repr`` of what a user function returned (for error messages)."""
     text = " ".join(repr(out).split())
     return text if len(text) <= 60 else text[:57] + "..."
-
-
-def as_number(v: Any, message: str) -> float:
-    """``v`` as a float, or ``GraphInputError(message)``. Text is refused although
-    ``float("5")`` would parse it: in a parameter or a weights table it is almost always a
-    misplaced argument."""
-    if isinstance(v, str | bytes):
-        raise GraphInputError(message)
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        raise GraphInputError(message) from None
 
 
 def _number(attack: str, param: str, v: Any) -> float:

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from rescon._checks import check_int
 from rescon.consensus.attacks import Attack, parse_attack
 from rescon.consensus.engine import (
     _check_model,
@@ -84,12 +85,6 @@ def draw_adversaries(
         is_adv[u] = True
         chosen.append(u)
     return np.sort(np.array(chosen, dtype=np.int64))
-
-
-def _check_int(name: str, v: Any, lo: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < lo:
-        raise GraphInputError(f"`{name}` must be an integer >= {lo}, got {v!r}")
-    return int(v)
 
 
 def _check_init_range(low: Any, high: Any) -> tuple[float, float]:
@@ -211,8 +206,8 @@ def run_trials(
     >>> [r["agreement"] for r in rows]
     [True, True, True]
     """
-    n_trials = _check_int("n_trials", n_trials, 1)
-    chunk_size = _check_int("chunk_size", chunk_size, 1)
+    n_trials = check_int("n_trials", n_trials, 1)
+    chunk_size = check_int("chunk_size", chunk_size, 1)
     init_low, init_high = _check_init_range(init_low, init_high)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise GraphInputError(
@@ -227,7 +222,7 @@ def run_trials(
             raise GraphInputError(f"`adversary_color`: no node has color {adversary_color!r}")
         color = S.net.color_labels.index(adversary_color)
     if n_adversaries is not None:
-        n_adversaries = _check_int("n_adversaries", n_adversaries, 0)
+        n_adversaries = check_int("n_adversaries", n_adversaries, 0)
     if n_adversaries is not None and S.model == "total" and n_adversaries > S.F:
         raise ThreatModelError(
             f"F-total model allows at most F={S.F} adversaries, got n_adversaries={n_adversaries}"

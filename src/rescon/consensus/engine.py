@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
+from rescon._checks import as_number, check_int
 from rescon.consensus.algorithms import Algorithm, get_algorithm
 from rescon.consensus.attacks import (
     Attack,
     AttackContext,
-    as_number,
     describe_value,
     parse_attack,
 )
@@ -61,9 +61,7 @@ def _check_tol(tol: Any) -> float:
 def _check_dim(dim: Any) -> int | None:
     if dim is None:
         return None
-    if isinstance(dim, bool) or not isinstance(dim, int | np.integer) or dim < 1:
-        raise GraphInputError(f"`dim` must be an integer >= 1, got {dim!r}")
-    return int(dim)
+    return check_int("dim", dim, 1)
 
 
 def _labelled_init(init: Any) -> dict | None:

@@ -33,9 +33,9 @@ from typing import Any
 
 import numpy as np
 
+from rescon._checks import as_rng, check_int
 from rescon._interrupt import solve_cpsat
 from rescon._labels import fresh_labels
-from rescon._random import as_rng
 from rescon.design import _engine
 from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
@@ -973,11 +973,7 @@ def min_colors(
         raise GraphInputError("min_colors needs a yes/no target, not 'max:F_total'")
     time_limit = check_time_limit(time_limit)
     net = as_network(G)
-    if max_k is None:
-        max_k = net.n
-    elif isinstance(max_k, bool) or not isinstance(max_k, int | np.integer) or max_k < 1:
-        raise GraphInputError(f"`max_k` must be an integer >= 1, got {max_k!r}")
-    max_k = int(max_k)
+    max_k = net.n if max_k is None else check_int("max_k", max_k, 1)
     n_fixed = len(set((fixed or {}).values()))
     all_proven = True
     last = None

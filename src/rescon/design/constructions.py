@@ -30,9 +30,9 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from rescon._checks import as_rng
 from rescon._interrupt import solve_cpsat
 from rescon._labels import fresh_labels
-from rescon._random import as_rng
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network

@@ -27,8 +27,8 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from rescon._checks import as_rng, check_int
 from rescon._interrupt import solve_cpsat
-from rescon._random import as_rng
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
 
@@ -46,12 +46,6 @@ __all__ = [
 
 def _nx_seed(rng: np.random.Generator) -> int:
     return int(rng.integers(2**31 - 1))
-
-
-def _pos_int(name: str, v: Any, lo: int = 1) -> int:
-    if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < lo:
-        raise GraphInputError(f"`{name}` must be an integer >= {lo}, got {v!r}")
-    return int(v)
 
 
 def _finish(g: nx.Graph, colors: int | None, color_strategy: str, rng) -> Network:
@@ -86,7 +80,7 @@ def k_circulant(
     n: int, k: int, *, colors: int | None = None, color_strategy: str = "random", seed: Any = None
 ) -> Network:
     """Circulant graph C_n(1, ..., k): i ~ i±j (mod n) for j = 1..k (2k-regular if 2k < n)."""
-    n, k = _pos_int("n", n), _pos_int("k", k)
+    n, k = check_int("n", n), check_int("k", k)
     if 2 * k >= n:
         raise GraphInputError(f"`k` must be < n/2 for a circulant, got k={k}, n={n}")
     return _finish(nx.circulant_graph(n, range(1, k + 1)), colors, color_strategy, as_rng(seed))
@@ -108,7 +102,7 @@ def knn_ring(
     Undirected: the union of the k-NN relations; ``directed=True``: v receives from its k
     nearest (in-degree exactly k).
     """
-    n, k = _pos_int("n", n), _pos_int("k", k)
+    n, k = check_int("n", n), check_int("k", k)
     if k >= n:
         raise GraphInputError(f"`k` must be < n, got k={k}, n={n}")
     rng = as_rng(seed)
@@ -134,7 +128,7 @@ def random_geometric(
     seed: Any = None,
 ) -> Network:
     """Random geometric graph in the unit square (networkx), by radius or target avg degree."""
-    n = _pos_int("n", n)
+    n = check_int("n", n)
     if (avg_degree is None) == (radius is None):
         raise GraphInputError("give exactly one of `avg_degree` and `radius`")
     if radius is None:
@@ -157,7 +151,7 @@ def erdos_renyi(
     seed: Any = None,
 ) -> Network:
     """Erdos-Renyi G(n, p) (networkx ``gnp_random_graph``); ``avg_degree`` sets p."""
-    n = _pos_int("n", n)
+    n = check_int("n", n)
     if (avg_degree is None) == (p is None):
         raise GraphInputError("give exactly one of `p` and `avg_degree`")
     if avg_degree is not None:
@@ -175,7 +169,7 @@ def barabasi_albert(
     n: int, m: int, *, colors: int | None = None, color_strategy: str = "random", seed: Any = None
 ) -> Network:
     """Barabasi-Albert preferential attachment (networkx), ``1 <= m < n``."""
-    n, m = _pos_int("n", n), _pos_int("m", m)
+    n, m = check_int("n", n), check_int("m", m)
     if m >= n:
         raise GraphInputError(f"`m` must be < n, got m={m}, n={n}")
     rng = as_rng(seed)
@@ -241,7 +235,7 @@ def color_network(
         :func:`rescon.design.design_coloring` with ``target`` (default ``max:F_total``).
     """
     net = as_network(G)
-    k = _pos_int("k", k)
+    k = check_int("k", k)
     if strategy == "random":
         rng = as_rng(seed)
         return net.with_coloring(rng.integers(k, size=net.n))

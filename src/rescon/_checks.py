@@ -1,0 +1,43 @@
+"""One door for the checks of user parameters shared across the packages: integers,
+numbers and seeds, each refused with a one-line :class:`~rescon.errors.GraphInputError`
+naming the parameter."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from rescon.errors import GraphInputError
+
+
+def check_int(name: str, value: Any, lo: int = 1) -> int:
+    """``value`` as an int ``>= lo`` (numpy ints too; bools, floats and text refused)."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < lo:
+        raise GraphInputError(f"`{name}` must be an integer >= {lo}, got {value!r}")
+    return int(value)
+
+
+def as_number(value: Any, message: str) -> float:
+    """``value`` as a float, or ``GraphInputError(message)``. Text is refused although
+    ``float("5")`` would parse it: in a parameter or a weights table it is almost always a
+    misplaced argument."""
+    if isinstance(value, str | bytes):
+        raise GraphInputError(message)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise GraphInputError(message) from None
+
+
+def as_rng(seed: Any, name: str = "seed") -> np.random.Generator:
+    """A Generator from ``seed`` (None, a non-negative int, a SeedSequence, or a Generator,
+    used as is); anything else is a one-line error naming ``name``."""
+    if isinstance(seed, np.random.Generator):
+        return seed
+    try:
+        return np.random.default_rng(seed)
+    except (TypeError, ValueError):
+        raise GraphInputError(
+            f"`{name}` must be None, a non-negative integer or a numpy Generator, got {seed!r}"
+        ) from None
