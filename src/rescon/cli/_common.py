@@ -111,7 +111,6 @@ def write_result_graph(res, args) -> dict[str, Any]:
     if written:
         from rescon.io import write_graph
 
-        check_graph_out(args.out, colored=res.network.n_colors > 1)
         write_graph(res.network, args.out)
     out = res.to_dict()
     out["out"] = args.out if written else None

@@ -52,8 +52,8 @@ def run(args) -> int:
     from rescon.io import read_graph
 
     check_time_limit_flag(args.time_limit)
-    check_graph_out(args.out, colored=False)  # the colors are checked once they are known
     net = read_graph(args.file)
+    # before the search; the augmented graph keeps the input's colors
     check_graph_out(args.out, colored=net.n_colors > 1)
     res = min_edge_augmentation(net, args.target, method=args.method, time_limit=args.time_limit)
     out = write_result_graph(res, args)

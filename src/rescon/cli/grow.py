@@ -81,7 +81,8 @@ def run(args) -> int:
     if args.classic and args.colors is not None:
         raise GraphInputError("--classic grows a one-color graph; it takes no --colors")
     n_colors = args.colors
-    check_graph_out(args.out, colored=not args.classic)
+    # before the growth: a one-color growth (classic, or --colors 1) may go to an edge list
+    check_graph_out(args.out, colored=not args.classic and args.colors != 1)
     start = read_graph(args.start) if args.start else None
     r, s = int(tgt.r or 1), int(tgt.s or 1)
     if tgt.kind == "mono":
@@ -103,7 +104,6 @@ def run(args) -> int:
         con = grow_rs_colored(
             r, s, args.nodes, rule=args.rule, n_colors=n_colors or 3, seed=args.seed, start=start
         )
-    check_graph_out(args.out, colored=con.network.n_colors > 1)
     write_graph(con.network, args.out)
     if args.json:
         d = con.to_dict()

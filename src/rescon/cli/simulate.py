@@ -12,7 +12,12 @@ import math
 import sys
 from typing import Any
 
-from rescon.cli._common import add_graph_input_args, check_time_limit_flag, load_graph
+from rescon.cli._common import (
+    add_graph_input_args,
+    check_time_limit_flag,
+    load_graph,
+    print_json,
+)
 
 EPILOG = """\
 examples:
@@ -195,7 +200,7 @@ def run(args) -> int:
                 f"exists"
             )
             if args.json:
-                print(json.dumps({"worst_case": None, "message": msg}))
+                print_json({"worst_case": None, "message": msg})
             else:
                 print(msg)
             return 0
@@ -239,7 +244,7 @@ def run(args) -> int:
         out = result.to_dict()
         if worst is not None:
             out["worst_case"] = worst.to_dict()
-        print(json.dumps(out))
+        print_json(out)
         return 0
     kind = "Byzantine" if result.byzantine else "malicious"
     advs = ", ".join(map(str, result.adversaries)) or "none"

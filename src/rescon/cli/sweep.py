@@ -7,8 +7,9 @@ Exit codes: 0 = every task ran (or was already done), 1 = some tasks recorded an
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+
+from rescon.cli._common import print_json
 
 EPILOG = """\
 examples:
@@ -103,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
     )
     if args.json:
-        print(json.dumps(summary.to_dict()))
+        print_json(summary.to_dict())
     else:
         print(
             f"{summary.db}: {summary.total} tasks, {summary.already_done} already done, "
