@@ -215,7 +215,7 @@ def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
         if len(palette) > k:
             raise GraphInputError(f"`fixed` uses {len(palette)} colors, more than k={k}")
         # unnamed colors are interchangeable and a coloring uses at most n of them
-        k = min(k, max(net.n, len(palette)))
+        k = min(k, net.n)  # fixed colors number at most n, so the palette still fits
         fresh = fresh_labels(palette)
         while len(palette) < k:
             palette.append(next(fresh))
@@ -735,7 +735,7 @@ def design_coloring(
     k : int
         Number of colors available (>= 1). Colors that ``capacity`` / ``cost`` do not name
         are interchangeable and a coloring uses at most n of them, so such a k is capped
-        at ``max(n, colors in fixed)`` (the result's ``k``).
+        at n (the result's ``k``).
     target : str or Target
         ``F_total=F``, ``rs=R,S``, ``r=R``, ``mono`` (colored notions) or ``max:F_total``.
     fixed : mapping, optional

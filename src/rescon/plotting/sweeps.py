@@ -30,13 +30,6 @@ _LABELS = {
 }
 
 
-def _numeric(col) -> bool:
-    """Whether a table column plots as numbers (bools count as 0/1)."""
-    import pandas as pd
-
-    return bool(pd.api.types.is_numeric_dtype(col.dtype) or pd.api.types.is_bool_dtype(col.dtype))
-
-
 def _figure(width: float, height: float, ncols: int = 1):
     # an Agg canvas without pyplot: no global figure state, works without a display
     from rescon.errors import require
@@ -63,7 +56,9 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
     )
     # a text x (algorithm, attack, strategy) is drawn at positions 0, 1, ... in sorted order
     categories = None
-    if not _numeric(table[x]):
+    import pandas as pd
+
+    if not pd.api.types.is_numeric_dtype(table[x].dtype):  # bools are numeric (0/1)
         categories = sorted({str(v) for v in table[x]})
         where = {c: i for i, c in enumerate(categories)}
     for value, part in groups:
