@@ -57,14 +57,15 @@ class Construction:
     Attributes
     ----------
     network : Network
-        The colored network (user-visible labels: ints for grown nodes).
+        The colored network. Grown nodes get new labels that never print like an existing
+        one: ints, or strings when every start label is a string (GraphML ids).
     guarantee : Target or None
         The target the construction provably meets (by its theorem, and re-checked by the
         exact engine in the tests); ``None`` when no guarantee could be given (e.g. a
         Theorem 5 condition fails).
     notes : tuple of str
         How it was built, which rule each step used, which condition failed.
-    details : dict
+    details : mapping (read-only)
         Machine-readable extras (rules used per node, conditions checked, ...).
     """
 
