@@ -44,7 +44,8 @@ class Network:
     indptr, indices : numpy.ndarray
         CSR of **in**-neighbours: the in-neighbours of ``i`` are
         ``indices[indptr[i]:indptr[i+1]]`` (sorted, no self-loops, no repeats).
-        ``indptr`` is int64 of length ``n+1``, ``indices`` int32.
+        ``indptr`` is int64 of length ``n+1``, ``indices`` int32. Like ``colors``, they
+        are read-only views (``.copy()`` for a writable array).
     colors : numpy.ndarray
         int32 color id per node, ``0..n_colors-1``.
     color_labels : tuple

@@ -60,11 +60,11 @@ class ColoringResult:
 
     Attributes
     ----------
-    coloring : dict or None
+    coloring : mapping (read-only) or None
         ``node label -> color label`` (None when infeasible or nothing was found).
     network : Network or None
         The graph with that coloring.
-    figures : dict
+    figures : mapping (read-only)
         What the coloring reaches: ``"colored.F_total"`` (int, ``None`` = unbounded when
         ``"colored.F_total_proven"`` is true, not computed past the exact engine's size when
         it is false; -1 = not even F = 0), ``"target_met"``, ``"largest_class"``, ``"colors_used"``,
