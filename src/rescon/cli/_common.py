@@ -59,7 +59,7 @@ def load_graph(args):
 
 
 def check_time_limit_flag(value: float | None) -> None:
-    """``--time-limit`` must be a positive number of seconds (NaN refused too)."""
+    """``--time-limit`` must be a positive number of seconds (NaN refused; inf means no limit)."""
     if value is not None and not value > 0:
         from rescon.errors import GraphInputError
 

@@ -40,7 +40,13 @@ def register(subparsers) -> None:
     p.add_argument("file", metavar="FILE", help="graph file")
     p.add_argument("--target", required=True, help="rs=R,S, r=R or F_total=F (classic)")
     p.add_argument("--method", default="auto", choices=("auto", "exact", "heuristic"))
-    p.add_argument("--time-limit", type=float, metavar="SEC")
+    p.add_argument(
+        "--time-limit",
+        type=float,
+        metavar="SEC",
+        help="seconds for the search; past it, the best augmentation found so far is reported "
+        "as not proven minimal (inf: no limit)",
+    )
     p.add_argument("--out", metavar="FILE", help="write the augmented graph here")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)

@@ -78,7 +78,7 @@ def register(subparsers) -> None:
         "--time-limit",
         type=float,
         metavar="SEC",
-        help="stop solvers after SEC seconds and report proven bounds",
+        help="stop solvers after SEC seconds and report proven bounds (inf: no limit)",
     )
     p.set_defaults(run=run)
 
