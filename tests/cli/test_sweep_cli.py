@@ -207,3 +207,170 @@ def test_sweep_db_that_cannot_be_created_is_one_line_exit_2(cfg, tmp_path, capsy
     assert _sweep(cfg, "--db", str(blocker / "r.sqlite")) == 2
     err = capsys.readouterr().err.strip()
     assert "cannot create the results database" in err and "\n" not in err
+
+
+def test_plot_counts_a_figure_once_per_colored_graph(cfg, capsys):
+    """A robustness figure belongs to the colored graph: with two algorithms per colored
+    graph it still counts each graph once, while a per-run outcome counts every run."""
+    assert _sweep(cfg) == 0
+    db = str(cfg.with_suffix(".sqlite"))
+    capsys.readouterr()
+    assert (
+        main(
+            [
+                "plot",
+                db,
+                "--x",
+                "k",
+                "--y",
+                "colored_F_total",
+                "agreement_rate",
+                "--by",
+                "colors",
+                "--json",
+            ]
+        )
+        == 0
+    )
+    tables = json.loads(capsys.readouterr().out)["tables"]
+    # 2 seeds per (colors, k); each colored graph ran W-MSR and RCP-C
+    assert {r["count"] for r in tables["colored_F_total"]} == {2}
+    assert {r["count"] for r in tables["agreement_rate"]} == {4}
+
+
+def test_sweep_runs_of_both_algorithms_are_paired(cfg, capsys):
+    """W-MSR and RCP-C at the same grid point get the same simulation seed, adversaries and
+    initial values, so their outcomes are compared run for run."""
+    from rescon.experiments import views
+
+    assert _sweep(cfg) == 0
+    df = views.load_results(cfg.with_suffix(".sqlite"))
+    for _, pair in df.groupby(["coloring_key", "F", "attack"]):
+        assert sorted(pair["algorithm"]) == ["rcpc", "wmsr"]
+        assert pair["sim_seed"].nunique() == 1
+        assert pair["adversaries"].nunique() == 1
+
+
+def test_unproven_figures_keep_their_bounds_and_plot_says_so(tmp_path, capsys):
+    """With method heuristic the figures are not proven: the rows hold NULL and the proven
+    bounds, which contain the exact value; plotting such a figure is a clear error."""
+    import numpy as np
+    import pandas as pd
+
+    from rescon.experiments import views
+    from rescon.experiments.tasks import build_graph
+    from rescon.network import as_network
+    from rescon.robustness.api import robustness_report
+
+    path = tmp_path / "h.yaml"
+    path.write_text(
+        textwrap.dedent("""\
+        seed: 1
+        seeds: 2
+        graphs:
+          - family: erdos_renyi
+            n: 14
+            avg_degree: 7
+        colors: [1, 3]
+        attacks: ["constant:value=5"]
+        simulation: {steps: 30}
+        robustness: {method: heuristic}
+        """)
+    )
+    assert _sweep(path) == 0
+    df = views.load_results(path.with_suffix(".sqlite"), unbounded="nan")
+    figs = ["classic_r", "classic_F_total", "colored_r", "colored_F_total", "colored_F_local"]
+    unproven = 0
+    for _, row in df.iterrows():
+        g = build_graph(
+            row["family"], int(row["n"]), json.loads(row["params"]), seed=int(row["graph_seed"])
+        )
+        net = as_network(g).with_coloring(np.array(json.loads(row["coloring"])))
+        exact = robustness_report(net, method="exact")
+        for f in figs:
+            true = getattr(exact, f).value
+            lo, up = row[f"{f}_lower"], row[f"{f}_upper"]
+            if pd.isna(row[f]):
+                unproven += 1
+                assert lo <= true and (pd.isna(up) or true <= up)
+            else:
+                assert row[f] == true == lo == up
+    assert unproven > 0
+    capsys.readouterr()
+    db = str(path.with_suffix(".sqlite"))
+    assert main(["plot", db, "--x", "colors", "--y", "classic_r"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "classic_r_lower" in err
+
+
+def test_plot_filters_a_true_false_parameter_other_families_lack(tmp_path, capsys):
+    """--filter directed=true matches the rows of the family that has the parameter, even
+    when another family's rows have none."""
+    path = tmp_path / "mix.yaml"
+    path.write_text(
+        textwrap.dedent("""\
+        seeds: 1
+        graphs:
+          - family: erdos_renyi
+            n: 8
+            avg_degree: 4
+            directed: [true, false]
+          - family: k_circulant
+            n: 8
+            k: 2
+        attacks: ["constant:value=5"]
+        simulation: {steps: 30}
+        """)
+    )
+    assert _sweep(path) == 0
+    capsys.readouterr()
+    db = str(path.with_suffix(".sqlite"))
+    assert (
+        main(
+            [
+                "plot",
+                db,
+                "--x",
+                "n",
+                "--y",
+                "agreement_rate",
+                "--filter",
+                "directed=true",
+                "--json",
+                "--out",
+                str(tmp_path / "p.png"),
+            ]
+        )
+        == 0
+    )
+    assert json.loads(capsys.readouterr().out)["tables"]["agreement_rate"][0]["count"] == 1
+    # x = a parameter of one family only: the other family's rows are left out, and said so
+    assert (
+        main(
+            [
+                "plot",
+                db,
+                "--x",
+                "directed",
+                "--y",
+                "agreement_rate",
+                "--json",
+                "--out",
+                str(tmp_path / "q.png"),
+            ]
+        )
+        == 0
+    )
+    cap = capsys.readouterr()
+    assert {r["count"] for r in json.loads(cap.out)["tables"]["agreement_rate"]} == {1}
+    assert "1 row(s) left out: no directed" in cap.err
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "0"])
+def test_sweep_scheduler_timeout_must_be_finite_and_positive(cfg, capsys, value):
+    """--scheduler-timeout nan / inf / 0: one-line exit 2, no database."""
+    args = ["sweep", str(cfg), "--no-progress", "--scheduler", "tcp://127.0.0.1:1"]
+    assert main([*args, "--scheduler-timeout", value]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--scheduler-timeout must be a finite number" in err
+    assert not cfg.with_suffix(".sqlite").exists()

@@ -6,10 +6,10 @@ import socket
 import sqlite3
 import sys
 import textwrap
-import time
 
 import pytest
 
+from rescon.errors import ResconError
 from rescon.experiments.config import parse_config
 from rescon.experiments.sweep import SchedulerError, run_sweep
 
@@ -68,17 +68,33 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_unreachable_scheduler_fails_fast_and_touches_nothing(tmp_path):
-    """A scheduler address nobody listens on fails within seconds with a message naming
-    it, before any database is created."""
+@pytest.mark.parametrize("scheme", ["tcp", "tls", "ws"])
+def test_unreachable_scheduler_fails_fast_and_touches_nothing(tmp_path, scheme):
+    """A scheduler address nobody listens on fails with a message naming it, before any
+    database is created: refused by rescon's own TCP probe at once (for every transport
+    over TCP), not after Dask's connection retries."""
     cfg = parse_config(CONFIG, source="dask.yaml")
     db = tmp_path / "never.sqlite"
-    address = f"tcp://127.0.0.1:{_free_port()}"
-    t0 = time.monotonic()
-    with pytest.raises(SchedulerError, match=f"{address}: cannot reach the Dask scheduler"):
+    address = f"{scheme}://127.0.0.1:{_free_port()}"
+    with pytest.raises(
+        SchedulerError, match=f"{address}: cannot reach the Dask scheduler \\(Connection refused"
+    ):
         run_sweep(cfg, db, scheduler=address, progress=False)
-    assert time.monotonic() - t0 < 15
     assert not db.exists()
+
+
+@pytest.mark.parametrize("timeout", [0.0, -1.0, float("nan"), float("inf")])
+def test_scheduler_timeout_must_be_finite_and_positive(timeout):
+    """A timeout that sockets cannot take is refused before any connection."""
+    cfg = parse_config(CONFIG, source="dask.yaml")
+    with pytest.raises(ResconError, match="scheduler_timeout must be a finite number"):
+        run_sweep(
+            cfg,
+            "unused.sqlite",
+            scheduler="tcp://127.0.0.1:1",
+            scheduler_timeout=timeout,
+            progress=False,
+        )
 
 
 def test_malformed_scheduler_address_is_refused():

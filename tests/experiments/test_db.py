@@ -11,7 +11,13 @@ import pytest
 
 from rescon.experiments import views
 from rescon.experiments.config import parse_config
-from rescon.experiments.db import DETERMINISTIC_COLUMNS, DatabaseError, ResultsDB, probe
+from rescon.experiments.db import (
+    DETERMINISTIC_COLUMNS,
+    SCHEMA_VERSION,
+    DatabaseError,
+    ResultsDB,
+    probe,
+)
 from rescon.experiments.sweep import run_sweep
 
 CONFIG = textwrap.dedent("""\
@@ -165,7 +171,7 @@ def test_new_database_is_complete_before_it_appears(tmp_path):
     _run(path)
     meta = probe(path).meta
     cfg = parse_config(CONFIG)
-    assert meta["format"] == "rescon-sweep" and meta["schema_version"] == "1"
+    assert meta["format"] == "rescon-sweep" and meta["schema_version"] == str(SCHEMA_VERSION)
     assert meta["config_hash"] == cfg.hash and meta["n_tasks"] == str(len(cfg.tasks()))
     assert not [p for p in tmp_path.iterdir() if "creating" in p.name]
 
@@ -181,10 +187,10 @@ def test_other_schema_version_needs_force_new(tmp_path):
     con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
     con.close()
     before = _digest(path)
-    with pytest.raises(DatabaseError, match="schema version '99'.*reads version 1"):
+    with pytest.raises(DatabaseError, match=f"schema version '99'.*reads version {SCHEMA_VERSION}"):
         _run(path, resume=True)
     with pytest.raises(DatabaseError, match="schema version '99'"):
         views.load_results(path)
     assert _digest(path) == before
     assert _run(path, force_new=True).replaced
-    assert probe(path).meta["schema_version"] == "1"
+    assert probe(path).meta["schema_version"] == str(SCHEMA_VERSION)

@@ -71,6 +71,16 @@ def small_db(tmp_path_factory):
         (BASE + "design: {method: foo}\n", "unknown design method 'foo'", 19),
         (BASE.replace("n: 8", "n: 99999999999999999999"), "must be <= 10000000", 9),
         (BASE.replace("seed: 7", "seed: 99999999999999999999"), "must be <= 92233", 2),
+        (BASE.replace("seeds: 2", "seeds: 100000000"), "must be <= 5,000,000 replicates", 3),
+        (
+            BASE.replace(
+                "    k: [2, 3]\n",
+                "    k: [2, 3]\n  - family: erdos_renyi\n    n: [6, 7]\n    avg_degree: [5, 4]\n",
+            ),
+            "graphs[2]: repeats graph points of graphs[0] (at cfg.yaml:5), "
+            "e.g. erdos_renyi n=7, avg_degree=5.0",
+            11,
+        ),
     ],
 )
 def test_config_errors_name_the_key_and_its_line(text, needle, line):
@@ -81,6 +91,26 @@ def test_config_errors_name_the_key_and_its_line(text, needle, line):
     assert needle in msg
     assert msg.startswith(f"cfg.yaml:{line}:"), msg
     assert "\n" not in msg
+
+
+def test_config_grid_too_large_is_refused_before_planning():
+    """A grid past MAX_TASKS is refused at once, naming its size."""
+    text = BASE.replace("seeds: 2", "seeds: 200000")
+    with pytest.raises(GraphInputError, match=r"^cfg.yaml: the grid has 38,400,000 tasks"):
+        parse_config(text, source="cfg.yaml")
+
+
+def test_config_yaml_aliases_are_reused_not_expanded():
+    """An anchor used twice gives the same values; nested aliases that would expand to
+    billions of values are refused, naming the line."""
+    ok = BASE.replace("colors: [1, 2, 3]", "colors: &c [1, 2, 3]\nF: *c").replace("F: [1, 2]\n", "")
+    assert parse_config(ok).F == (1, 2, 3)
+    bomb = "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"
+    for i, name in enumerate("bcdefgh"):
+        prev = "abcdefgh"[i]
+        bomb += f"{name}: &{name} [{', '.join(['*' + prev] * 10)}]\n"
+    with pytest.raises(GraphInputError, match=r"^cfg.yaml:\d+: \w: the config expands"):
+        parse_config(bomb + BASE, source="cfg.yaml")
 
 
 def test_config_design_methods_are_design_coloring_s():
@@ -124,7 +154,13 @@ def test_task_grid_is_the_full_product_with_unique_keys():
     assert len({t.key for t in tasks}) == len(tasks)
     # the graph does not depend on the coloring, F, attack or algorithm
     assert len({t.graph_key for t in tasks}) == graphs * 2
-    assert len(plan_jobs(cfg, tasks)) == graphs * 2
+    # one job per colored graph: one color is one network whatever the strategy, and
+    # 2 or 3 colors by each of the 2 strategies
+    jobs = plan_jobs(cfg, tasks)
+    assert len(jobs) == len({t.coloring_key for t in tasks}) == graphs * 2 * (1 + 2 * 2)
+    assert all(
+        len(j["tasks"]) == 2 * 2 * 2 * (2 if j["tasks"][0]["colors"] == 1 else 1) for j in jobs
+    )
 
 
 def test_derived_seeds_are_stable_and_distinct():
@@ -283,8 +319,18 @@ def test_tolerance_view_counts_each_colored_graph_once(small_db):
     df = views.load_results(small_db[0])
     er = df[df["family"] == "erdos_renyi"]
     t = views.tolerance_vs_density(er, x="avg_degree")
-    per = er.drop_duplicates(["graph_key", "colors", "strategy"])
-    assert t["count"].sum() == len(per)
+    # 4 graphs (2 avg_degree x 2 seeds), each once with one color (whatever the strategy)
+    # and once per strategy with 2 and with 3 colors; rows without the figure (unbounded
+    # here, or an error) are left out
+    assert er["graph_key"].nunique() == 4
+    expected: dict = {}
+    for _, row in er[er["colored_F_total"].notna()].iterrows():
+        one = (row["graph_key"], row["strategy"] if row["colors"] > 1 else None)
+        expected.setdefault((row["colors"], row["avg_degree"]), set()).add(one)
+    assert t.set_index(["colors", "avg_degree"])["count"].to_dict() == {
+        k: len(v) for k, v in expected.items()
+    }
+    assert max(len(v) for k, v in expected.items() if k[0] == 1) <= 2
     one = t[t["colors"] == 1].set_index("avg_degree")["colored_F_total"]
     assert (one >= -1).all()
 

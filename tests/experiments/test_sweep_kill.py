@@ -62,8 +62,11 @@ def _sweep_cmd(cfg: Path, db: Path, *extra: str) -> list[str]:
 
 
 def test_sigkill_then_resume_equals_uninterrupted_run(tmp_path, task_rows):
-    """SIGKILL the sweep process once rows exist; the rows written survive, --resume runs
-    only the rest, and the final table equals an uninterrupted (in-process) run."""
+    """SIGKILL the sweep process once rows exist; its worker processes leave with it, the
+    rows written survive, --resume runs only the rest, and the final table equals an
+    uninterrupted (in-process) run."""
+    import psutil
+
     cfg = tmp_path / "kill.yaml"
     cfg.write_text(CONFIG)
     total = len(load_config(cfg).tasks())
@@ -79,8 +82,12 @@ def test_sigkill_then_resume_equals_uninterrupted_run(tmp_path, task_rows):
     try:
         while proc.poll() is None and _count(db) < 8:
             time.sleep(0.01)
+        children = psutil.Process(proc.pid).children(recursive=True)
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
+        # the workers watch their parent (once a second): a generous wait, not a benchmark
+        _, alive = psutil.wait_procs(children, timeout=60)
+        assert not alive, f"orphaned after SIGKILL: {[c.pid for c in alive]}"
     finally:
         # the worker process of the killed sweep is in its session; end it as well
         with contextlib.suppress(ProcessLookupError):

@@ -98,6 +98,14 @@ def run(args: argparse.Namespace) -> int:
     if df.empty:
         raise GraphInputError(f"--filter {' '.join(args.filter)}: no row matches")
     tables = [views.aggregate(df, args.x, y, args.by, bins=args.bins) for y in args.y]
+    for y, t in zip(args.y, tables, strict=True):
+        for col, n in t.attrs.get("left_out", {}).items():
+            why = (
+                f"its figure was not proven (bounds in {col}_lower / {col}_upper)"
+                if col == y and col in views.FIGURE_COLUMNS
+                else f"no {col}"
+            )
+            print(f"rescon plot: note: {y}: {n} row(s) left out: {why}", file=sys.stderr)
 
     from rescon.plotting.sweeps import plot_tables, save_figure
 
@@ -107,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(
             {
                 "figure": str(out),
-                "tables": {y: t.to_dict("records") for y, t in zip(args.y, tables, strict=True)},
+                "tables": {y: _records(t) for y, t in zip(args.y, tables, strict=True)},
             }
         )
     else:
@@ -116,6 +124,14 @@ def run(args: argparse.Namespace) -> int:
             print(t.to_string(index=False))
         print(f"wrote {out}")
     return 0
+
+
+def _records(table) -> list[dict]:
+    # a missing number is null in JSON, not the text "nan"
+    return [
+        {k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
+        for row in table.to_dict("records")
+    ]
 
 
 def _default_out(db: Path, x: str, ys: list[str]) -> Path:

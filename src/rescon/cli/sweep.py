@@ -88,8 +88,12 @@ def run(args: argparse.Namespace) -> int:
     from rescon.errors import GraphInputError
     from rescon.experiments.sweep import run_sweep
 
-    if args.scheduler_timeout <= 0:
-        raise GraphInputError(f"--scheduler-timeout must be > 0, got {args.scheduler_timeout}")
+    # NaN compares false both ways; an infinite wait is not a timeout (sockets refuse it)
+    if not 0 < args.scheduler_timeout < float("inf"):
+        raise GraphInputError(
+            f"--scheduler-timeout must be a finite number of seconds > 0, "
+            f"got {args.scheduler_timeout}"
+        )
     if args.retry_errors and not args.resume:
         raise GraphInputError("--retry-errors needs --resume")
     summary = run_sweep(

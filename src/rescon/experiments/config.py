@@ -41,7 +41,9 @@ Meaning of one task (see :mod:`rescon.experiments.tasks`): build the graph of
 ``(family, n, params, seed)``, color it with ``colors`` colors by ``strategy``, compute its
 robustness figures, then attack it with ``F`` adversaries (``attack``) and run ``algorithm``.
 The graph depends only on ``(family, n, params, seed)``, so 1 color versus k colors and
-W-MSR versus RCP-C are compared on the same graphs.
+W-MSR versus RCP-C are compared on the same graphs; the simulation seed leaves out the
+algorithm, so W-MSR and RCP-C runs are paired: same initial values and, except for
+``worst_case`` (whose attack is built for the algorithm), the same adversaries.
 
 Every error is a :class:`~rescon.errors.GraphInputError` naming the file, the key path and
 its line, e.g. ``sweep.yaml:7: graphs[0].family: unknown family 'ring' (valid: ...)``.
@@ -94,6 +96,10 @@ DESIGN_METHODS = ("auto", "exact", "heuristic")
 INT_MAX = 2**63 - 1
 #: largest graph a sweep builds (larger ones are far beyond any figure's reach anyway)
 MAX_NODES = 10_000_000
+#: most tasks one sweep may hold (planning keeps every task in memory, ~200 bytes each)
+MAX_TASKS = 5_000_000
+#: most values a config may expand to through YAML aliases
+MAX_CONFIG_VALUES = 1_000_000
 ALGORITHMS = ("wmsr", "rcpc")
 ROBUSTNESS_METHODS = ("auto", "exact", "cpsat", "milp", "heuristic")
 MODELS = ("total", "local")
@@ -166,9 +172,33 @@ def _load_yaml(text: str, source: str) -> tuple[Any, _Doc]:
     if root is None:
         raise GraphInputError(f"{source}: the config is empty")
     constructor = yaml.SafeLoader("")
+    # An alias is the same node object as its anchor: build each node once, and count the
+    # values the aliases stand for, so that nested aliases ("billion laughs") are refused
+    # instead of expanded.
+    built: dict[int, tuple[Any, int]] = {}
 
     def build(node: Any, path: tuple) -> Any:
         doc.lines.setdefault(path, node.start_mark.line + 1)
+        if id(node) in built:
+            return built[id(node)][0]
+        value = build_new(node, path)
+        children = (
+            [v for _, v in node.value]
+            if isinstance(node, yaml.MappingNode)
+            else node.value
+            if isinstance(node, yaml.SequenceNode)
+            else []
+        )
+        size = 1 + sum(built[id(c)][1] for c in children if id(c) in built)
+        if size > MAX_CONFIG_VALUES:
+            raise GraphInputError(
+                f"{source}:{node.start_mark.line + 1}: {_fmt_path(path)}: the config "
+                f"expands (through YAML aliases) to more than {MAX_CONFIG_VALUES:,} values"
+            )
+        built[id(node)] = (value, size)
+        return value
+
+    def build_new(node: Any, path: tuple) -> Any:
         if isinstance(node, yaml.MappingNode):
             out: dict = {}
             for knode, vnode in node.value:
@@ -234,13 +264,17 @@ class Task:
         return {"family": self.family, "n": self.n, "params": dict(self.params), "seed": self.seed}
 
     def coloring_part(self) -> dict[str, Any]:
-        """The parameters that fix the colored graph."""
-        return {**self.graph_part(), "colors": self.colors, "strategy": self.strategy}
+        """The parameters that fix the colored graph. With one color every strategy gives
+        the same network, so the strategy is left out there."""
+        strategy = self.strategy if self.colors > 1 else None
+        return {**self.graph_part(), "colors": self.colors, "strategy": strategy}
 
     def to_dict(self) -> dict[str, Any]:
         """All parameters as a JSON-able dict."""
         return {
-            **self.coloring_part(),
+            **self.graph_part(),
+            "colors": self.colors,
+            "strategy": self.strategy,
             "F": self.F,
             "attack": self.attack,
             "algorithm": self.algorithm,
@@ -258,8 +292,16 @@ class Task:
 
     @property
     def coloring_key(self) -> str:
-        """Hash of :meth:`coloring_part`."""
+        """Hash of :meth:`coloring_part`: tasks on the same colored graph share it."""
         return stable_hash(self.coloring_part())
+
+    @property
+    def simulation_key(self) -> str:
+        """Hash of the parameters but the algorithm: the seed of the simulation, so that
+        W-MSR and RCP-C face the same adversaries and initial values (paired runs)."""
+        d = self.to_dict()
+        del d["algorithm"]
+        return stable_hash(d)
 
 
 def stable_hash(obj: Any) -> str:
@@ -363,6 +405,8 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
     if isinstance(raw_seeds, int) and not isinstance(raw_seeds, bool):
         if raw_seeds < 1:
             raise doc.error(("seeds",), f"must be >= 1 replicates, got {raw_seeds}")
+        if raw_seeds > MAX_TASKS:
+            raise doc.error(("seeds",), f"must be <= {MAX_TASKS:,} replicates, got {raw_seeds:,}")
         seeds = tuple(range(raw_seeds))
     else:
         seeds = _axis(doc, ("seeds",), raw_seeds, lambda p, v: _int(doc, p, v, minimum=0))
@@ -375,6 +419,7 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
     if not isinstance(graphs_raw, list) or not graphs_raw:
         raise doc.error(("graphs",), "must be a non-empty list of graph families")
     graphs = tuple(_graph_spec(doc, ("graphs", i), g) for i, g in enumerate(graphs_raw))
+    _no_repeated_graphs(doc, graphs)
 
     def axis(key: str, check) -> tuple:
         if key not in data:
@@ -417,6 +462,17 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
     )
     des["time_limit"] = _time_limit(doc, ("design", "time_limit"), des["time_limit"])
 
+    n_tasks = (
+        len(seeds)
+        * sum(len(g.n) * _product(len(v) for _, v in g.params) for g in graphs)
+        * _product(len(a) for a in (colors, strategies, Fs, attacks, algorithms))
+    )
+    if n_tasks > MAX_TASKS:
+        raise GraphInputError(
+            f"{source}: the grid has {n_tasks:,} tasks, more than the {MAX_TASKS:,} one sweep "
+            "accepts; split it into several configs (each with its own --db)"
+        )
+
     return SweepConfig(
         name=name,
         seed=seed,
@@ -432,6 +488,38 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
         design=des,
         source=source,
     )
+
+
+def _product(sizes) -> int:
+    out = 1
+    for k in sizes:
+        out *= k
+    return out
+
+
+def _no_repeated_graphs(doc: _Doc, graphs: tuple[GraphSpec, ...]) -> None:
+    """Two entries of one family with the same parameters and overlapping axes would give
+    the same tasks twice."""
+    for i, g in enumerate(graphs):
+        for j, h in enumerate(graphs[:i]):
+            if g.family != h.family or [k for k, _ in g.params] != [k for k, _ in h.params]:
+                continue
+            ns = [n for n in g.n if n in h.n]
+            common = [
+                [v for v in a if v in b] for (_, a), (_, b) in zip(g.params, h.params, strict=True)
+            ]
+            if ns and all(common):
+                point = ", ".join(
+                    [
+                        f"n={ns[0]}",
+                        *(f"{k}={c[0]}" for (k, _), c in zip(g.params, common, strict=True)),
+                    ]
+                )
+                raise doc.error(
+                    ("graphs", i),
+                    f"repeats graph points of graphs[{j}] (at {doc.where(('graphs', j))}), "
+                    f"e.g. {g.family} {point}",
+                )
 
 
 def _unknown_keys(doc: _Doc, path: tuple, data: dict, valid: tuple[str, ...]) -> None:

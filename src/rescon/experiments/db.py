@@ -1,6 +1,6 @@
 """The sweep results database: one SQLite file, one row per task.
 
-Layout (``SCHEMA_VERSION`` 1)
+Layout (``SCHEMA_VERSION`` 2)
 -----------------------------
 ``meta(key TEXT PRIMARY KEY, value TEXT)``
     ``format`` = ``"rescon-sweep"`` (what marks a file as ours), ``schema_version``,
@@ -8,13 +8,17 @@ Layout (``SCHEMA_VERSION`` 1)
     ``config_source``, ``rescon_version``, ``created``, ``n_tasks``.
 ``tasks``
     one row per finished task, ``task_key`` UNIQUE (a hash of the task's parameters and
-    seed, :attr:`Task.key`): the parameters, the derived seeds, the robustness figures, the
-    simulation outcome, timings, and ``error`` (the exception text if the task raised; the
-    figures or outcome are then NULL).
+    seed, :attr:`Task.key`): the parameters, the derived seeds, the robustness figures
+    (each as ``<figure>``, ``<figure>_unbounded``, ``<figure>_lower``, ``<figure>_upper``:
+    a proven figure has value = lower = upper; an unproven one, e.g. from
+    ``method: heuristic`` or a time limit, has value NULL and its proven bounds; an
+    unbounded one has value NULL and ``_unbounded`` 1), the simulation outcome, timings,
+    and ``error`` (the exception text if the task raised; the figures or outcome are then
+    NULL).
 
-Durability: the file is in WAL mode and each finished job is written in one transaction,
-so a sweep killed at any point (even SIGKILL) keeps every row it had written and never
-leaves half a row. ``synchronous=NORMAL``: a killed *process* loses nothing committed; a
+Durability: the file is in WAL mode and each finished job (the tasks of one colored graph)
+is written in one transaction, so a sweep killed at any point (even SIGKILL) keeps every
+row it had written and never leaves half a row. ``synchronous=NORMAL``: a killed *process* loses nothing committed; a
 power cut may lose the last commits, which ``--resume`` simply recomputes.
 
 Safety: :func:`probe` inspects a file **read-only** before anything writes to it; a file that
@@ -48,7 +52,8 @@ __all__ = [
 ]
 
 FORMAT = "rescon-sweep"
-SCHEMA_VERSION = 1
+#: 2: adds coloring_key and the proven bounds *_lower / *_upper of every figure
+SCHEMA_VERSION = 2
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 
 _FIGURES = (
@@ -66,6 +71,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     # parameters (the task key hashes family..algorithm)
     ("task_key", "TEXT NOT NULL UNIQUE"),
     ("graph_key", "TEXT NOT NULL"),
+    ("coloring_key", "TEXT NOT NULL"),
     ("family", "TEXT NOT NULL"),
     ("n", "INTEGER NOT NULL"),
     ("params", "TEXT NOT NULL"),
@@ -88,9 +94,13 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("largest_class", "INTEGER"),
     ("coloring", "TEXT"),
     ("coloring_proven", "INTEGER"),
-    # robustness figures: value NULL + *_unbounded = 1 means "holds for every value"
+    # robustness figures: value NULL + *_unbounded = 1 means "holds for every value";
+    # value NULL + *_unbounded = 0: not proven (time limit, heuristic), known to lie in
+    # [*_lower, *_upper] (upper NULL: no finite upper bound found)
     *((f, "INTEGER") for f in _FIGURES),
     *((f"{f}_unbounded", "INTEGER") for f in _FIGURES),
+    *((f"{f}_lower", "INTEGER") for f in _FIGURES),
+    *((f"{f}_upper", "INTEGER") for f in _FIGURES),
     ("mono", "INTEGER"),
     ("figures_proven", "INTEGER"),
     ("robustness_method", "TEXT"),

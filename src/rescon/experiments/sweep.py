@@ -10,9 +10,11 @@ Work goes through a :class:`concurrent.futures.Executor`:
 
 Every task's seeds derive from the root seed and the task's parameters
 (:func:`rescon.experiments.tasks.derive_seed`), so the rows are the same whichever executor
-runs them and in whatever order. One executor job = the tasks of one graph
-(:func:`plan_jobs`); the job's rows are written in one transaction when it finishes, so a
-sweep killed at any point loses at most the jobs that were running.
+runs them and in whatever order. One executor job = the tasks of one colored graph
+(:func:`plan_jobs`: they share the graph, the coloring and its robustness figures, which
+are computed once); the job's rows are written in one transaction when it finishes, so a
+sweep killed at any point loses at most the tasks of the colored graphs being worked on
+(``--resume`` computes them again).
 
 Complexity: the sweep itself is linear in the number of tasks; the work per task is that of
 the robustness report (exponential in ``n`` for the exact engine, see
@@ -84,16 +86,16 @@ def default_db_path(config_path: str | Path) -> Path:
 
 
 def plan_jobs(config: SweepConfig, tasks: list[Task]) -> list[dict[str, Any]]:
-    """Group ``tasks`` by graph into executor jobs (plain dicts, cheap to pickle)."""
+    """Group ``tasks`` by colored graph into executor jobs (plain dicts, cheap to pickle)."""
     jobs: dict[str, dict[str, Any]] = {}
     for t in tasks:
-        gk = t.graph_key
-        job = jobs.get(gk)
+        ck = t.coloring_key
+        job = jobs.get(ck)
         if job is None:
-            job = jobs[gk] = {
+            job = jobs[ck] = {
                 "root_seed": config.seed,
                 "graph": t.graph_part(),
-                "graph_key": gk,
+                "graph_key": t.graph_key,
                 "tasks": [],
                 "robustness": dict(config.robustness),
                 "simulation": dict(config.simulation),
@@ -102,7 +104,8 @@ def plan_jobs(config: SweepConfig, tasks: list[Task]) -> list[dict[str, Any]]:
         job["tasks"].append(
             {
                 "task_key": t.key,
-                "coloring_key": t.coloring_key,
+                "coloring_key": ck,
+                "simulation_key": t.simulation_key,
                 "colors": t.colors,
                 "strategy": t.strategy,
                 "F": t.F,
@@ -126,8 +129,18 @@ class _InlineExecutor(cf.Executor):
         return fut
 
 
-def _init_worker() -> None:
+def _init_worker(parent: int) -> None:
     os.environ["NUMBA_NUM_THREADS"] = "1"
+    # A worker busy in a long task never reads its (closed) queue, so it would outlive a
+    # sweep killed with SIGKILL: watch the parent and leave with it.
+    import threading
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="rescon-parent-watch", daemon=True).start()
 
 
 def _local_executor(workers: int) -> tuple[cf.Executor, int]:
@@ -139,7 +152,7 @@ def _local_executor(workers: int) -> tuple[cf.Executor, int]:
     # inherited sqlite connection or tqdm thread
     ctx = mp.get_context("spawn")
     return cf.ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=_init_worker
+        max_workers=workers, mp_context=ctx, initializer=_init_worker, initargs=(os.getpid(),)
     ), workers
 
 
@@ -147,8 +160,12 @@ def connect_scheduler(address: str, *, timeout: float = SCHEDULER_TIMEOUT):
     """A ``dask.distributed.Client`` on ``address``, or :class:`SchedulerError` quickly."""
     if "://" not in address or not address.split("://", 1)[1]:
         raise SchedulerError(f"--scheduler {address!r}: expected an address like tcp://HOST:PORT")
+    if not 0 < timeout < float("inf"):
+        raise ResconError(
+            f"scheduler_timeout must be a finite number of seconds > 0, got {timeout}"
+        )
     scheme, _, rest = address.partition("://")
-    if scheme == "tcp":
+    if scheme in ("tcp", "tls", "ws", "wss"):  # Dask's transports over TCP
         _probe_tcp(address, rest, timeout)
     from rescon.errors import require
 

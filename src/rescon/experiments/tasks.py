@@ -31,8 +31,12 @@ root seed and the hash of the parameters that fix the stage, through
 creation. So the graph of ``(family, n, params, seed)`` is the same for every coloring,
 attack and algorithm, and a task computes the same row in any process, in any order.
 
-The executor runs one *job* per graph (:func:`run_job`): its tasks share the graph, and tasks
-of the same coloring share the coloring and the figures, which are computed once.
+The simulation seed hashes every parameter but the algorithm, so W-MSR and RCP-C runs of
+the same grid point are paired (same initial values, same adversaries unless the attack is
+``worst_case``).
+
+The executor runs one *job* per colored graph (:func:`run_job`): its tasks share the graph,
+the coloring and the figures, which are computed once.
 """
 
 from __future__ import annotations
@@ -156,7 +160,10 @@ def figures(net, robustness: Mapping[str, Any]) -> dict[str, Any]:
     for col, attr in _FIGS.items():
         fig = getattr(rep, attr)
         out[col] = fig.value
-        out[f"{col}_unbounded"] = bool(fig.proven and fig.value is None)
+        out[f"{col}_unbounded"] = fig.unbounded
+        # an unbounded figure's lower is a placeholder (Figure.to_dict): not stored
+        out[f"{col}_lower"] = None if fig.unbounded else fig.lower
+        out[f"{col}_upper"] = fig.upper
         proven = proven and bool(fig.proven)
     out["mono"] = rep.monochromatic_robust
     out["figures_proven"] = proven and rep.monochromatic_robust is not None
@@ -291,8 +298,9 @@ def run_job(job: Mapping[str, Any]) -> list[dict[str, Any]]:
     """Compute every task of one graph; returns one row per task (never raises for a task).
 
     ``job`` = ``{"root_seed", "graph": {family, n, params, seed}, "graph_key",
-    "tasks": [task dicts with "task_key" and "coloring_key"], "robustness", "simulation",
-    "design"}`` (built by :func:`rescon.experiments.sweep.plan_jobs`). A task that raises
+    "tasks": [task dicts with "task_key", "coloring_key" and "simulation_key"],
+    "robustness", "simulation", "design"}`` (built by
+    :func:`rescon.experiments.sweep.plan_jobs`). A task that raises
     gets a row with its ``error`` text; the figures or outcome it could not compute are NULL.
     """
     _limit_threads()
@@ -318,6 +326,7 @@ def run_job(job: Mapping[str, Any]) -> list[dict[str, Any]]:
         row: dict[str, Any] = {
             "task_key": task["task_key"],
             "graph_key": job["graph_key"],
+            "coloring_key": task["coloring_key"],
             "family": g["family"],
             "n": g["n"],
             "params": g["params"],
@@ -344,7 +353,7 @@ def run_job(job: Mapping[str, Any]) -> list[dict[str, Any]]:
             row["t_coloring"], row["t_robustness"] = t_col, t_rob
             if err is not None:
                 raise _Recorded(err)
-            sim_seed = derive_seed(root, "simulation", task["task_key"])
+            sim_seed = derive_seed(root, "simulation", task["simulation_key"])
             row["sim_seed"] = sim_seed
             ts = time.perf_counter()
             row.update(

@@ -57,7 +57,31 @@ _FIGS = (
     "colored_F_total",
     "colored_F_local",
 )
+#: the robustness figures' columns
+FIGURE_COLUMNS = _FIGS
 _COLORED_F = ("colored_F_total", "colored_F_local")
+#: columns fixed by the colored graph, not by F, attack or algorithm: :func:`aggregate`
+#: counts each colored graph once per point for them, not once per task
+COLORED_GRAPH_COLUMNS = frozenset(
+    {
+        "graph_seed",
+        "coloring_seed",
+        "nodes",
+        "edges",
+        "measured_avg_degree",
+        "measured_density",
+        "n_colors",
+        "largest_class",
+        "coloring_proven",
+        "mono",
+        "figures_proven",
+        "t_graph",
+        "t_coloring",
+        "t_robustness",
+        *_FIGS,
+        *(f"{f}_{part}" for f in _FIGS for part in ("unbounded", "lower", "upper")),
+    }
+)
 
 
 def load_results(db: str | Path, *, errors: bool = False, unbounded: str = "cap"):
@@ -96,17 +120,34 @@ def load_results(db: str | Path, *, errors: bool = False, unbounded: str = "cap"
     names: list[str] = sorted({k for p in params for k in p})
     for name in names:
         col = name if name not in df.columns else f"param_{name}"
-        df[col] = [p.get(name) for p in params]
+        df[col] = _typed([p.get(name) for p in params])
     for col in _BOOL + tuple(f"{f}_unbounded" for f in _FIGS):
         if col in df.columns:
             df[col] = df[col].astype("boolean")
     for f in _FIGS:
+        for part in ("lower", "upper"):
+            df[f"{f}_{part}"] = df[f"{f}_{part}"].astype("Float64")
         df[f] = df[f].astype("Float64")
         if unbounded == "cap":
             cap = df["largest_class"] if f in _COLORED_F else df["nodes"]
             mask = df[f"{f}_unbounded"].fillna(False).astype(bool)
             df.loc[mask, f] = cap[mask].astype("Float64")
     return df
+
+
+def _typed(values: list):
+    """A family parameter's column in a nullable dtype, so that rows of families without
+    it (None) do not turn True/False or numbers into untyped objects."""
+    import pandas as pd
+
+    present = [v for v in values if v is not None]
+    if present and all(isinstance(v, bool) for v in present):
+        return pd.array(values, dtype="boolean")
+    if present and all(isinstance(v, int) and not isinstance(v, bool) for v in present):
+        return pd.array(values, dtype="Int64")
+    if present and all(isinstance(v, int | float) and not isinstance(v, bool) for v in present):
+        return pd.array([None if v is None else float(v) for v in values], dtype="Float64")
+    return values
 
 
 def available_columns(df) -> list[str]:
@@ -199,7 +240,13 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     Returns
     -------
     pandas.DataFrame
-        Columns ``[by,] x, y, y + "_sem", "count"``, sorted by ``by`` then ``x``.
+        Columns ``[by,] x, y, y + "_sem", "count"``, sorted by ``by`` then ``x``. For a
+        ``y`` of :data:`COLORED_GRAPH_COLUMNS` (a robustness figure, a size...), each colored
+        graph counts once per point, however many tasks (F, attack, algorithm) it had.
+        Rows without a ``y`` (e.g. a figure not proven within a time limit: NULL, with its
+        bounds in ``<figure>_lower`` / ``_upper``) or without an ``x`` or ``by`` (a parameter
+        of another family) are left out; ``result.attrs["left_out"]`` says how many
+        for each reason.
 
     Raises
     ------
@@ -233,6 +280,9 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         or not 1 <= bins <= MAX_BINS
     ):
         raise GraphInputError(f"`bins` must be an integer in 1..{MAX_BINS}, got {bins!r}")
+    if source in COLORED_GRAPH_COLUMNS and "coloring_key" in df.columns:
+        keep = ~df.duplicated(subset=["coloring_key", *(c for c in (x, by) if c is not None)])
+        df, values = df[keep], values[keep]
     work = pd.DataFrame({"_y": values.astype(float)})
     xs = df[x]
     if (
@@ -247,16 +297,29 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     if by is not None:
         work["_by"] = df[by].values
         keys = ["_by", "_x"]
-    grouped = work.groupby(keys, dropna=False, observed=True)["_y"]
+    left_out = {}
+    for key, name in (("_y", y), ("_x", x), ("_by", by)):
+        if key in work:
+            missing = work[key].isna()
+            left_out[name] = int(missing.sum())
+            work = work[~missing]
+    if work.empty:
+        why = ", ".join(f"{n} rows without {c}" for c, n in left_out.items() if n)
+        if source in _FIGS:
+            why += f"; a figure not proven is NULL, its bounds are in {y}_lower / {y}_upper"
+        raise GraphInputError(f"no row has both {y!r} and {x!r} to aggregate ({why})")
+    grouped = work.groupby(keys, observed=True)["_y"]
     out = grouped.agg(["mean", "sem", "count"]).reset_index()
     out = out.rename(columns={"_x": x, "_by": by, "mean": y, "sem": f"{y}_sem"})
     out[f"{y}_sem"] = out[f"{y}_sem"].fillna(0.0)
-    return out.sort_values([c for c in (by, x) if c is not None]).reset_index(drop=True)
+    out = out.sort_values([c for c in (by, x) if c is not None]).reset_index(drop=True)
+    out.attrs["left_out"] = {c: n for c, n in left_out.items() if n}
+    return out
 
 
 def _per_coloring(df):
     """One row per colored graph (figures do not depend on F, attack or algorithm)."""
-    return df.drop_duplicates(subset=["graph_key", "colors", "strategy"])
+    return df.drop_duplicates(subset=["coloring_key"])
 
 
 def tolerance_vs_density(
@@ -278,7 +341,9 @@ def tolerance_vs_density(
     """
     if x is None:
         x = "avg_degree" if "avg_degree" in df.columns else "measured_avg_degree"
-    return aggregate(_per_coloring(df), x, figure, by, bins=bins)
+    # aggregate counts a figure once per colored graph and point (a one-color graph is
+    # one network, whatever the strategy)
+    return aggregate(df, x, figure, by, bins=bins)
 
 
 def agreement_vs_F(df, *, by: str = "algorithm", x: str = "F"):
