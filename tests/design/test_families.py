@@ -5,6 +5,8 @@ from __future__ import annotations
 import networkx as nx
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rescon.design import color_network, family
 from rescon.design.families import k_circulant, knn_ring
@@ -20,6 +22,43 @@ def test_circulant_and_ring_degrees():
     assert sorted(map(tuple, a.edge_list())) == sorted(map(tuple, b.edge_list()))
     d = knn_ring(15, 3, directed=True, seed=2)
     assert set(d.in_degree.tolist()) == {3}
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(2, 40),
+    data=st.data(),
+    jitter=st.booleans(),
+    directed=st.booleans(),
+    seed=st.integers(0, 2**16),
+)
+def test_knn_ring_joins_each_node_to_its_k_nearest(n, data, jitter, directed, seed):
+    """Each node receives from exactly its k nearest on the circle (nearest first, ties to
+    the lower index), checked against the plain n x n distance matrix."""
+    k = data.draw(st.integers(1, n - 1))
+    net = knn_ring(n, k, jitter=jitter, directed=directed, seed=seed)
+    rng = np.random.default_rng(seed)
+    theta = np.sort(rng.uniform(0, 1, n)) if jitter else np.arange(n) / n
+    diff = np.abs(theta[:, None] - theta[None, :])
+    dist = np.minimum(diff, 1 - diff)
+    np.fill_diagonal(dist, np.inf)
+    want = {(int(u), v) for v in range(n) for u in np.argsort(dist[v], kind="stable")[:k]}
+    if not directed:
+        want |= {(v, u) for u, v in want}
+    got = {(int(u), int(v)) for u, v in net.edge_list()}
+    if not directed:
+        got |= {(v, u) for u, v in got}
+    assert got == want
+
+
+def test_knn_ring_of_a_million_nodes_needs_no_n_by_n_matrix():
+    """The k nearest come from the 2k ring neighbours, so a large ring is cheap."""
+    from rescon.design.families import _ring_nearest
+
+    theta = np.sort(np.random.default_rng(0).uniform(0, 1, 1_000_000))
+    nearest = _ring_nearest(theta, 3)
+    assert nearest.shape == (1_000_000, 3)
+    assert set(np.abs(nearest[1000] - 1000).tolist()) <= {1, 2, 3}
 
 
 @pytest.mark.parametrize(

@@ -124,6 +124,31 @@ def test_cli_only_one_step(tmp_path, capsys):
     assert (tmp_path / "figures" / "fig4.png").exists()
 
 
+def test_rerun_removes_its_own_stale_outputs_only(tmp_path, capsys):
+    """A second run into the same folder removes the figures and graphs the first report
+    listed and this one did not write, and nothing else, whatever the old report says."""
+    base = ["reproduce", "--quick", "--quiet", "--out", str(tmp_path)]
+    assert main([*base, "--only", "fig4"]) == 0
+    first = json.loads((tmp_path / "report.json").read_text())
+    old_files = {f for c in first["claims"] for f in (*c["figures"], *c["graphs"])}
+    assert "figures/fig4.png" in old_files and all((tmp_path / f).exists() for f in old_files)
+    mine = tmp_path / "figures" / "notes.png"
+    mine.write_bytes(b"the user's own file")
+    outside = tmp_path.parent / f"{tmp_path.name}-outside.graphml"
+    outside.write_text("keep me")
+    # a doctored report may list anything: only rescon's own output names are honoured
+    first["claims"][0]["graphs"].append(f"../{outside.name}")
+    (tmp_path / "report.json").write_text(json.dumps(first))
+
+    assert main([*base, "--only", "thm4-sharp"]) == 0
+    second = json.loads((tmp_path / "report.json").read_text())
+    new_files = {f for c in second["claims"] for f in (*c["figures"], *c["graphs"])}
+    assert new_files and all((tmp_path / f).exists() for f in new_files)
+    assert not any((tmp_path / f).exists() for f in old_files - new_files)
+    assert mine.exists() and outside.read_text() == "keep me"
+    capsys.readouterr()
+
+
 def test_cli_unknown_claim_is_an_input_error(tmp_path, capsys):
     """An unknown --only key is a one-line error naming it, exit code 2."""
     code = main(["reproduce", "--only", "fig9", "--out", str(tmp_path)])

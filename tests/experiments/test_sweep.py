@@ -73,6 +73,16 @@ def small_db(tmp_path_factory):
         (BASE.replace("seed: 7", "seed: 99999999999999999999"), "must be <= 92233", 2),
         (BASE.replace("seeds: 2", "seeds: 100000000"), "must be <= 5,000,000 replicates", 3),
         (
+            BASE.replace("k: [2, 3]", "k: [2, 4]"),
+            "graphs[1].k: k_circulant needs n > 2k: k=4 is impossible with n=8",
+            10,
+        ),
+        (
+            BASE.replace("avg_degree: [3, 5]", "avg_degree: [3, 6.5]"),
+            "erdos_renyi needs n > avg_degree: avg_degree=6.5 is impossible with n=7",
+            7,
+        ),
+        (
             BASE.replace(
                 "    k: [2, 3]\n",
                 "    k: [2, 3]\n  - family: erdos_renyi\n    n: [6, 7]\n    avg_degree: [5, 4]\n",

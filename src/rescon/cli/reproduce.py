@@ -34,7 +34,8 @@ def register(subparsers) -> None:
         "--only",
         metavar="KEY",
         action="append",
-        help="run only the step producing this claim key (repeatable), e.g. fig4",
+        help="run only the step producing this claim key (repeatable; the claims that step "
+        "also checks come with it), e.g. fig4",
     )
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(run=run)

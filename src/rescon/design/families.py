@@ -107,15 +107,31 @@ def knn_ring(
         raise GraphInputError(f"`k` must be < n, got k={k}, n={n}")
     rng = as_rng(seed)
     theta = np.sort(rng.uniform(0, 1, n)) if jitter else np.arange(n) / n
-    diff = np.abs(theta[:, None] - theta[None, :])
-    dist = np.minimum(diff, 1 - diff)
-    np.fill_diagonal(dist, np.inf)
     g: nx.Graph = nx.DiGraph() if directed else nx.Graph()
     g.add_nodes_from(range(n))
-    for v in range(n):
-        for u in np.argsort(dist[v], kind="stable")[:k]:
+    for v, nearest in enumerate(_ring_nearest(theta, k)):
+        for u in nearest:
             g.add_edge(int(u), v)
     return _finish(g, colors, color_strategy, rng)
+
+
+def _ring_nearest(theta: np.ndarray, k: int) -> np.ndarray:
+    """Row v: the k nodes nearest to v on the circle (angles ``theta`` sorted, in turns),
+    nearest first, ties to the lower index.
+
+    Along the circle distances grow away from v on either side, so the k nearest are among
+    the k successors and the k predecessors: O(n k) memory, not the n x n distance matrix.
+    """
+    n = theta.size
+    if 2 * k >= n - 1:  # every other node is a candidate
+        cand = np.array([[u for u in range(n) if u != v] for v in range(n)], dtype=np.int64)
+    else:
+        offsets = np.concatenate([np.arange(1, k + 1), -np.arange(1, k + 1)])
+        cand = (np.arange(n)[:, None] + offsets[None, :]) % n
+    diff = np.abs(theta[:, None] - theta[cand])
+    dist = np.minimum(diff, 1 - diff)
+    order = np.lexsort((cand, dist), axis=-1)[:, :k]
+    return np.take_along_axis(cand, order, axis=-1)
 
 
 def random_geometric(

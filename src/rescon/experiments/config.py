@@ -54,6 +54,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -638,7 +639,33 @@ def _graph_spec(doc: _Doc, path: tuple, raw: Any) -> GraphSpec:
         else:
             vals = _axis(doc, (*path, key), raw[key], lambda p, v: _float(doc, p, v, positive=True))
         params.append((key, vals))
+    _feasible_sizes(doc, path, family, n, dict(params))
     return GraphSpec(family=family, n=n, params=tuple(params))
+
+
+#: (parameter, the smallest n it allows, how to say it) per family
+_SIZE_RULES: dict[str, tuple[str, Any, str]] = {
+    "k_circulant": ("k", lambda k: 2 * k + 1, "n > 2k"),
+    "knn_ring": ("k", lambda k: k + 1, "n > k"),
+    "barabasi_albert": ("m", lambda m: m + 1, "n > m"),
+    "erdos_renyi": ("avg_degree", lambda d: math.ceil(d) + 1, "n > avg_degree"),
+}
+
+
+def _feasible_sizes(doc: _Doc, path: tuple, family: str, ns: tuple, params: dict) -> None:
+    """Refuse a parameter that no graph of some n of the grid can have (the task would only
+    fail later, as an error row)."""
+    rule = _SIZE_RULES.get(family)
+    if rule is None or rule[0] not in params:
+        return
+    key, smallest, text = rule
+    for value in params[key]:
+        too_small = [n for n in ns if n < smallest(value)]
+        if too_small:
+            raise doc.error(
+                (*path, key),
+                f"{family} needs {text}: {key}={value} is impossible with n={too_small[0]}",
+            )
 
 
 def _bool(doc: _Doc, path: tuple, value: Any) -> bool:

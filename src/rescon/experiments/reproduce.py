@@ -40,6 +40,7 @@ import base64
 import html
 import itertools
 import json
+import re
 import sys
 import time
 from collections.abc import Callable, Iterable, Mapping
@@ -319,6 +320,7 @@ class _Ctx:
     out: Path
     quick: bool
     seed: int = 20260612
+    written: set[str] = field(default_factory=set)
 
     def rng(self, salt: int) -> np.random.Generator:
         return np.random.default_rng([self.seed, salt])
@@ -329,12 +331,31 @@ class _Ctx:
 
         rel = f"graphs/{name}.graphml"
         write_graph(G, self.out / rel)
+        self.written.add(rel)
         return rel
 
     def figure(self, name: str, fig: Any) -> str:
+        """Write a figure into ``figures/<name>.png`` (atomically); the relative path."""
+        from rescon.plotting import save_figure
+
         rel = f"figures/{name}.png"
-        fig.savefig(self.out / rel, dpi=110)
+        save_figure(fig, self.out / rel, dpi=110)
+        self.written.add(rel)
         return rel
+
+
+#: what a previous report may list as its own output (anything else is never deleted)
+_OWN_OUTPUT = re.compile(r"(figures/[\w.-]+\.png|graphs/[\w.-]+\.graphml)")
+
+
+def _previous_outputs(out: Path) -> set[str]:
+    """The figure and graph files that the report already in ``out`` says it wrote."""
+    try:
+        old = json.loads((out / "report.json").read_text(encoding="utf-8"))
+        listed = {f for c in old["claims"] for f in (*c["figures"], *c["graphs"])}
+    except (OSError, ValueError, KeyError, TypeError):
+        return set()
+    return {f for f in listed if isinstance(f, str) and _OWN_OUTPUT.fullmatch(f)}
 
 
 def _yn(b: Any) -> str:
@@ -1438,8 +1459,10 @@ def reproduce(
     progress : bool
         Progress on stderr (a tqdm bar on a terminal, a counter line per step otherwise).
     only : iterable of str, optional
-        Run only the steps producing these claim keys (for debugging; the report then holds
-        only those claims).
+        Run only the steps producing these claim keys (for debugging). A step may produce
+        several claims (``fig3a`` runs the Fig. 3 step, which checks fig3a, fig3b and
+        fig3c); the report holds the claims of the steps run. Figures and graphs of an
+        earlier report in ``out_dir`` that this run does not write again are removed.
 
     Returns
     -------
@@ -1455,6 +1478,7 @@ def reproduce(
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     (out / "graphs").mkdir(parents=True, exist_ok=True)
+    previous = _previous_outputs(out)
     ctx = _Ctx(out=out, quick=quick)
     wanted = None if only is None else set(only)
     steps = [(name, fn) for name, fn in _STEPS if wanted is None or wanted & set(_keys_of(fn))]
@@ -1477,11 +1501,17 @@ def reproduce(
         seconds=time.perf_counter() - t0,
         environment=_environment(ctx),
     )
-    (out / "report.md").write_text(report.to_markdown() + "\n", encoding="utf-8")
-    (out / "report.html").write_text(report.to_html(), encoding="utf-8")
-    (out / "report.json").write_text(
-        json.dumps(report.to_dict(), indent=2, default=str) + "\n", encoding="utf-8"
+    from rescon.io import atomic_write
+
+    atomic_write(out / "report.md", (report.to_markdown() + "\n").encode())
+    atomic_write(out / "report.html", report.to_html().encode())
+    atomic_write(
+        out / "report.json", (json.dumps(report.to_dict(), indent=2, default=str) + "\n").encode()
     )
+    # a figure or graph of an earlier run that this one did not write would sit beside the
+    # new report as if it belonged to it
+    for rel in sorted(previous - ctx.written):
+        (out / rel).unlink(missing_ok=True)
     return report
 
 
