@@ -643,3 +643,36 @@ def test_atomic_write_onto_a_directory_names_it(tmp_path):
         write_graph(colored_graph(), d)
     assert info.value.filename == str(d)
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_atomic_write_goes_through_symlinks_and_into_fifos(tmp_path):
+    """Like a plain open(): a symlink is written through (the link stays a link, its
+    target gets the graph), a FIFO gets the bytes in place instead of being replaced by a
+    regular file, and an existing file keeps its mode."""
+    import stat
+    import threading
+
+    from rescon.io import atomic_write
+
+    target = tmp_path / "target.json"
+    target.write_text("old")
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    atomic_write(link, b"new")
+    assert link.is_symlink() and target.read_bytes() == b"new"
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got: list[bytes] = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()))
+    reader.start()
+    atomic_write(fifo, b"through the pipe")
+    reader.join()
+    assert got == [b"through the pipe"]
+    assert stat.S_ISFIFO(fifo.stat().st_mode)
+
+    private = tmp_path / "private.json"
+    private.write_text("x")
+    private.chmod(0o600)
+    atomic_write(private, b"y")
+    assert private.stat().st_mode & 0o777 == 0o600 and private.read_bytes() == b"y"

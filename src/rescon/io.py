@@ -58,6 +58,7 @@ import json
 import math
 import os
 import re
+import stat
 import tempfile
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import replace
@@ -598,11 +599,23 @@ def output_format(path: str | os.PathLike, fmt: str | None = None) -> str:
 
 def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
     """Write ``payload`` to ``path`` through a temporary file and ``os.replace``, so that a
-    crash never leaves a half-written file; the result gets the mode a plain ``open()``
-    would give it. A directory at ``path`` is an error naming ``path``."""
+    crash never leaves a half-written file. Otherwise as a plain ``open(path, "wb")``
+    would: a symlink is written through (its target is replaced, the link stays), a
+    device or FIFO (``/dev/stdout``) is written in place, an existing file keeps its mode
+    and a new one gets the umask's. A directory at ``path`` is an error naming ``path``."""
     path = Path(path)
     if path.is_dir():
         raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", str(path))
+    if path.is_symlink():
+        path = Path(os.path.realpath(path))
+    if path.exists() and not path.is_file():
+        # os.replace would put a regular file where the device or pipe was
+        with open(path, "wb") as fh:
+            fh.write(payload)
+        return
+    umask = os.umask(0)
+    os.umask(umask)
+    mode = stat.S_IMODE(path.stat().st_mode) if path.exists() else 0o666 & ~umask
     directory = path.parent if str(path.parent) else Path(".")
     try:
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
@@ -615,9 +628,7 @@ def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
             fh.flush()
             os.fsync(fh.fileno())
         # mkstemp creates the file 0600; give it the mode a plain open() would have
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -74,6 +74,19 @@ def test_mono_needs_five_colors_and_k5():
     assert res.feasible and brute_holds(res.network, Notion.MONO)
 
 
+def test_one_node_is_mono_chromatic_robust_with_any_number_of_colors():
+    """A single node has no pair of sets, so it meets every target, mono included (Theorem
+    4 is about graphs with a pair); the least number of colors is 1."""
+    one = nx.Graph()
+    one.add_node("a")
+    res = design_coloring(one, 5, "mono")
+    assert res.feasible is True and res.proven_optimal
+    least = min_colors(one, "mono")
+    assert least.feasible is True and least.k == 1 and least.bound == 1
+    two = nx.complete_graph(2)
+    assert design_coloring(two, 5, "mono").feasible is False
+
+
 def test_cheap_infeasibility_certificate():
     """Two leaves can never be valid for r >= 2: proof-backed infeasible with the pair."""
     res = design_coloring(nx.path_graph(5), 3, "rs=2,2")
@@ -113,6 +126,87 @@ def test_fixed_capacity_cost_respected_and_cost_optimal():
     counts = {c: list(res.coloring.values()).count(c) for c in pal}
     assert all(counts[c] <= cap[c] for c in pal)
     assert res.figures["cost"] == pytest.approx(best)
+
+
+def _cheapest_at_max_f_total(net, k, cost):
+    """(max colored F_total, least cost reaching it) over all k-colorings, exhaustively."""
+    best = None
+    for cols in itertools.product(range(k), repeat=net.n):
+        F = colored_f_total(net.with_coloring(np.array(cols)))
+        key = (float("inf") if F is None else F, -sum(cost[c] for c in cols))
+        best = key if best is None else max(best, key)
+    return (None if best[0] == float("inf") else best[0]), -best[1]
+
+
+@pytest.mark.parametrize(
+    ("graph", "k", "cost"),
+    [
+        # unbounded F_total: the cheapest unbounded coloring, not the first one found
+        (
+            nx.Graph(
+                [
+                    (0, 1),
+                    (0, 2),
+                    (0, 3),
+                    (0, 5),
+                    (1, 2),
+                    (1, 3),
+                    (1, 4),
+                    (1, 5),
+                    (2, 3),
+                    (2, 4),
+                    (4, 5),
+                ]
+            ),
+            4,
+            [0, 2, 3.5, 2],
+        ),
+        # F_total = -1 under every coloring: simply the cheapest coloring
+        (nx.Graph([(0, 1), (2, 3)]), 2, [5, 0]),
+        (nx.wheel_graph(6), 3, [1, 0.5, 4]),
+        (nx.circulant_graph(6, [1, 2]), 3, [3, 1, 2]),
+        (nx.path_graph(5), 2, [2, 1]),
+    ],
+)
+def test_max_f_total_with_costs_is_the_cheapest_at_the_maximum(graph, k, cost):
+    """max:F_total with costs: the maximal F_total (bounded, unbounded or -1) at the least
+    cost, both proven, as an exhaustive search over every coloring says."""
+    net = as_network(graph)
+    res = design_coloring(net, k, "max:F_total", cost=cost, seed=3)
+    F, least = _cheapest_at_max_f_total(net, k, cost)
+    assert res.proven_optimal
+    assert res.figures["colored.F_total"] == F
+    assert res.figures["cost"] == pytest.approx(least)
+
+
+@pytest.mark.parametrize(
+    ("cost", "least"),
+    [([1.0000002, 1.0000001], 4.0000004), ([1e-9, 1e-7, 0.3], 4e-9), ([0.1, 0.2], 0.4)],
+)
+def test_costs_are_compared_exactly_as_decimals(cost, least):
+    """Costs that differ only in the 7th decimal, or span 1e-9..0.3, are still told apart:
+    K4 is (2,2)-robust with one color, so the cheapest color everywhere is optimal."""
+    res = design_coloring(nx.complete_graph(4), len(cost), "rs=2,2", cost=cost)
+    assert res.feasible and res.proven_optimal and not res.notes
+    assert res.figures["cost"] == pytest.approx(least, rel=1e-12)
+
+
+def test_more_costed_colors_than_nodes():
+    """k above n with a cost or capacity per color: the colors differ, so all k are kept
+    and the cheapest ones used."""
+    res = design_coloring(nx.complete_graph(4), 6, "rs=2,2", cost=[3, 2, 1, 4, 5, 6])
+    assert res.feasible and res.proven_optimal and set(res.coloring.values()) == {2}
+    res = design_coloring(nx.path_graph(3), 4, "rs=1,1", capacity=[0, 1, 1, 1])
+    assert res.feasible and 0 not in set(res.coloring.values())
+
+
+def test_costs_too_far_apart_are_rounded_and_not_claimed_optimal():
+    """Costs spanning 300 orders of magnitude cannot be CP-SAT integers exactly: the answer
+    is still a valid coloring, but its cost is not claimed minimal, and a note says why."""
+    res = design_coloring(nx.complete_graph(4), 3, "rs=2,2", cost=[1e300, 1, 1])
+    assert res.feasible and res.figures["target_met"]
+    assert not res.proven_optimal and res.bound is None
+    assert any("rounded" in note for note in res.notes)
 
 
 def test_bad_inputs_are_one_line_errors():

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Hashable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -141,6 +141,15 @@ class _Problem:
     cap: list[int] | None
     cost: list[float] | None
     nbrs: list[list[int]]
+    # the costs as CP-SAT integers: cost_int[c] = cost[c] * cost_scale, exactly when
+    # cost_exact (always, unless the costs span more than 2**53 of their finest decimal)
+    cost_int: list[int] | None = None
+    cost_scale: float = 1.0
+    cost_exact: bool = True
+
+    def __post_init__(self) -> None:
+        if self.cost is not None:
+            self.cost_int, self.cost_scale, self.cost_exact = _integer_costs(self.cost, self.net.n)
 
     def coloring_network(self, cols: np.ndarray) -> Network:
         return self.net.with_coloring(np.asarray(cols, dtype=np.int64))
@@ -182,6 +191,26 @@ def _per_color(
     return vals, None
 
 
+#: largest total cost CP-SAT sees (integers this large are exact in float64 too)
+_COST_INT_MAX = 2**53
+
+
+def _integer_costs(costs: list[float], n: int) -> tuple[list[int], float, bool]:
+    """CP-SAT's integer costs: each cost times a common scale, with ``exact`` True when
+    the scaling is exact for the decimals the costs print as (1.0000002 and 1e-9 included),
+    False when the costs span too many orders of magnitude and had to be rounded."""
+    from fractions import Fraction
+    from math import lcm
+
+    exact = [Fraction(repr(c)) for c in costs]  # the shortest decimal of each float
+    den = lcm(*(f.denominator for f in exact))
+    ints = [int(f * den) for f in exact]
+    if max(ints) * max(n, 1) <= _COST_INT_MAX:
+        return ints, float(den), True
+    factor = (_COST_INT_MAX // max(n, 1)) / max(costs)
+    return [round(c * factor) for c in costs], factor, False
+
+
 def _hashable(x: Any) -> bool:
     try:
         hash(x)
@@ -214,8 +243,10 @@ def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
         palette = list(dict.fromkeys(fixed.values()))
         if len(palette) > k:
             raise GraphInputError(f"`fixed` uses {len(palette)} colors, more than k={k}")
-        # unnamed colors are interchangeable and a coloring uses at most n of them
-        k = min(k, net.n)  # fixed colors number at most n, so the palette still fits
+        # unnamed colors without a cost or capacity of their own are interchangeable, and
+        # a coloring uses at most n of them (fixed colors number at most n: they still fit)
+        if not caps and not costs:
+            k = min(k, net.n)
         fresh = fresh_labels(palette)
         while len(palette) < k:
             palette.append(next(fresh))
@@ -293,21 +324,9 @@ class _Cegar:
                 a, b = grp[j - 1], grp[j]
                 for v in range(n):
                     m.add_bool_or([self.x[v][b].Not()] + [self.x[u][a] for u in range(v)])
-        self.scale = 1
-        if prob.cost is not None:
-            # CP-SAT needs integer coefficients: scale costs to integers (exact for decimals)
-            self.scale = 1
-            while self.scale < 10**6 and any(
-                abs(c * self.scale - round(c * self.scale)) > 1e-9 for c in prob.cost
-            ):
-                self.scale *= 10
-            m.minimize(
-                sum(
-                    round(prob.cost[c] * self.scale) * self.x[v][c]
-                    for v in range(n)
-                    for c in range(k)
-                )
-            )
+        if prob.cost_int is not None:
+            cost_int = prob.cost_int
+            m.minimize(sum(cost_int[c] * self.x[v][c] for v in range(n) for c in range(k)))
         self.model = m
         self.solver = self.cp.CpSolver()
         self.solver.parameters.num_workers = workers
@@ -410,8 +429,12 @@ class _Cegar:
                     self.model.add_hint(self.x[v][cc], int(cc == c))
         status = solve_cpsat(self.solver, self.model)
         bound = None
-        if self.prob.cost is not None and status in (cp.OPTIMAL, cp.FEASIBLE):
-            bound = self.solver.best_objective_bound / self.scale
+        if (
+            self.prob.cost_exact
+            and self.prob.cost is not None
+            and status in (cp.OPTIMAL, cp.FEASIBLE)
+        ):
+            bound = self.solver.best_objective_bound / self.prob.cost_scale
         if status == cp.INFEASIBLE:
             return "infeasible", None, None
         if status == cp.MODEL_INVALID:
@@ -425,7 +448,9 @@ class _Cegar:
             ],
             dtype=np.int64,
         )
-        return ("optimal" if status == cp.OPTIMAL else "feasible"), cols, bound
+        # optimal for rounded costs is not optimal for the costs given
+        optimal = status == cp.OPTIMAL and self.prob.cost_exact
+        return ("optimal" if optimal else "feasible"), cols, bound
 
 
 def _cegar(
@@ -634,7 +659,9 @@ def _cheap_infeasible(
 ) -> tuple[str, Certificate | None] | None:
     """Necessary conditions no coloring can fix (proof-backed)."""
     net = prob.net
-    if notion is Notion.MONO and (prob.k < 5 or net.n < 5):
+    # one node has no pair at all, so it meets every target; from two nodes on Theorem 4
+    # holds (no coloring with fewer than five colors is mono-chromatic robust)
+    if notion is Notion.MONO and net.n >= 2 and (prob.k < 5 or net.n < 5):
         return (
             "Theorem 4: mono-chromatic robustness needs at least five colors "
             f"(k={prob.k}, n={net.n})",
@@ -696,6 +723,12 @@ def _result(
     deadline=None,
 ) -> ColoringResult:
     lab = None if cols is None else prob.labelled(cols)
+    if cols is not None and not prob.cost_exact:
+        notes = (
+            *notes,
+            "the costs span too many orders of magnitude for CP-SAT's integers and were "
+            "rounded: the cost is minimal for the rounded costs, not proven for these",
+        )
     return ColoringResult(
         lab,
         None if lab is None else prob.net.with_coloring(lab),
@@ -931,17 +964,26 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
             prob.coloring_network(cols), colored=True, start=F, deadline=deadline
         )
         level_of_best = F
-    if (
-        prob.cost is not None
-        and method == "exact"
-        and best_F is not None
-        and best_F >= 0
-        and level_of_best != best_F
-    ):
+    cheapest_known = level_of_best is not None and level_of_best == best_F
+    if prob.cost is not None and method == "exact" and best_F == -1:
+        # every coloring is at F_total = -1: the cheapest one, with no pair to respect
+        status, cols, _ = _Cegar(prob, Notion.COLORED_RS, 1, 1).solve(
+            _engine.remaining(deadline), best
+        )
+        optimal = status == "optimal"
+        status = "feasible" if cols is not None else status
+        its += 1
+    elif prob.cost is not None and method == "exact" and not cheapest_known:
+        # the cheapest coloring at the best level, (F+1, F+1) with coloring; an unbounded
+        # F_total is (n+1, n+1): no node counts by degree there, so no larger pair differs
+        level = n + 1 if best_F is None else best_F + 1
         status, cols, optimal, _, k_its, _ = _cegar(
-            prob, Notion.COLORED_RS, best_F + 1, best_F + 1, learned, deadline, hint=best
+            prob, Notion.COLORED_RS, level, level, learned, deadline, hint=best
         )
         its += k_its
+    else:
+        status = None
+    if status is not None:
         if status == "feasible":
             best = cols
             proven = proven and optimal
@@ -981,9 +1023,11 @@ def min_colors(
     if tgt.kind == "mono":
         start = max(start, 5)
     if start > max_k:
-        return design_coloring(
+        res = design_coloring(
             net, max_k, tgt, fixed=fixed, method=method, time_limit=time_limit, seed=seed
         )
+        # feasible here only on one node (no pair at all), where max_k = 1 is the least
+        return replace(res, bound=max_k) if res.feasible and res.proven_optimal else res
     deadline = None if time_limit is None else t0 + time_limit
     for k in range(start, max_k + 1):
         left = _engine.remaining(deadline)
