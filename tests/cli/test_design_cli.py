@@ -322,3 +322,50 @@ def test_augment_single_node_needs_no_edge(tmp_path, capsys):
     assert main(["augment", str(path), "--target", "rs=3,3", "--json"]) == 0
     res = _json(capsys)
     assert res["k"] == 0 and res["proven_optimal"] is True
+
+
+def test_augment_reads_a_directed_edge_list_with_directed(tmp_path, capsys):
+    """--directed reads 'u v' as u -> v: the directed 3-cycle is only 1-robust (each node
+    hears one neighbour), so r=2 needs edges; read undirected it would need none."""
+    path = tmp_path / "cycle.edgelist"
+    path.write_text("0 1\n1 2\n2 0\n")
+    assert main(["augment", str(path), "--target", "r=2", "--directed", "--json"]) == 0
+    assert _json(capsys)["k"] == 3
+    assert main(["augment", str(path), "--target", "r=2", "--json"]) == 0
+    assert _json(capsys)["k"] == 0
+
+
+def test_design_and_augment_take_partial_colors_and_show_file_notes(tmp_path, capsys):
+    """A file where some node has no color: design ignores the file's colors anyway;
+    augment (colors kept when complete) drops them and says so. Notes on the input (an
+    ignored self-loop) reach the JSON of both."""
+    g = nx.wheel_graph(7)
+    g.add_edge(3, 3)
+    g.nodes[0]["color"] = "a"
+    path = tmp_path / "partial.graphml"
+    nx.write_graphml(g, path)
+    assert main(["design", str(path), "--colors", "2", "--target", "F_total=1", "--json"]) == 0
+    notes = _json(capsys)["notes"]
+    assert any("self-loop" in n for n in notes)
+    assert main(["augment", str(path), "--target", "r=3", "--json"]) == 0
+    out = _json(capsys)
+    assert any("self-loop" in n for n in out["notes"])
+    assert any("colors are not kept" in n and "'1'" in n for n in out["notes"])
+
+
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [
+        (["--target", "mono", "--classic"], "no --classic growth"),
+        (["--target", "rs=2,2", "--classic", "--rule", "iii"], "--classic grows by its own rule"),
+        (["--target", "mono", "--rule", "i"], "--target mono grows by its own rule"),
+        (["--target", "rs=2,2", "--format", "gml"], "give --start"),
+    ],
+)
+def test_grow_refuses_flags_it_would_ignore(tmp_path, capsys, extra, needle):
+    """A flag grow would not use is a one-line error, not silently dropped."""
+    argv = ["grow", "--nodes", "8", "--out", str(tmp_path / "g.graphml"), *extra]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and needle in err
+    assert not (tmp_path / "g.graphml").exists()

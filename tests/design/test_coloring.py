@@ -304,3 +304,26 @@ def test_min_colors_refuses_a_non_integer_max_k():
     for bad in ("two", 2.9):
         with pytest.raises(GraphInputError, match="`max_k` must be an integer"):
             min_colors(nx.cycle_graph(5), "r=1", max_k=bad)
+
+
+def test_fixed_must_be_a_mapping_and_min_colors_without_time_is_undecided():
+    """`fixed` as a string or a list of pairs is a one-line error; min_colors with no time
+    left answers undecided, as design_coloring does."""
+    k4 = nx.complete_graph(4)
+    for bad in ("abc", [(0, "a")]):
+        with pytest.raises(GraphInputError, match="`fixed` must be a mapping"):
+            design_coloring(k4, 2, "rs=2,2", fixed=bad)
+    res = min_colors(k4, "rs=2,2", time_limit=0)
+    assert res.feasible is None and not res.proven_optimal and "time limit" in res.reason
+
+
+def test_f_total_of_one_node_is_unbounded_both_ways():
+    """One node has no pair: classic and colored F_total are unbounded (the classic loop
+    used to run forever there)."""
+    from rescon.design import _engine
+
+    one = nx.Graph()
+    one.add_node(0)
+    net = as_network(one)
+    assert _engine.f_total(net, colored=False) == (None, True)
+    assert _engine.f_total(net, colored=True) == (None, True)

@@ -133,3 +133,12 @@ def test_erdos_renyi_refuses_text_probability():
 
     with pytest.raises(GraphInputError, match="`p` must be a finite number"):
         erdos_renyi(10, p="x")
+
+
+def test_family_errors_name_the_parameter_given():
+    """A bad color count is called `colors` (not the inner `k`), an average degree above
+    n - 1 is called `avg_degree` (not the derived `p`)."""
+    with pytest.raises(GraphInputError, match="`colors` must be an integer >= 1, got 0"):
+        family("k_circulant", 10, k=2, colors=0)
+    with pytest.raises(GraphInputError, match="`avg_degree` must be at most n - 1 = 4"):
+        family("erdos_renyi", 5, avg_degree=10)

@@ -31,11 +31,17 @@ def add_graph_input_args(parser, *, colors_help: str = COLORS_FILE_HELP) -> None
         default="color",
         help="node attribute holding the color (default: color)",
     )
+    add_format_args(parser)
+
+
+def add_format_args(parser, *, of: str = "graph") -> None:
+    """Add ``--format`` and ``--directed`` (how the input file is read); ``of`` names the
+    file in the help when it is not the positional one (grow's ``--start``)."""
     parser.add_argument(
         "--format",
         metavar="FMT",
         dest="fmt",
-        help="graph format: graphml, gml, json, edgelist (default: from the extension)",
+        help=f"{of} format: graphml, gml, json, edgelist (default: from the extension)",
     )
     parser.add_argument(
         "--directed",
@@ -44,15 +50,17 @@ def add_graph_input_args(parser, *, colors_help: str = COLORS_FILE_HELP) -> None
     )
 
 
-def load_graph(args):
-    """Read the graph named by the options of :func:`add_graph_input_args`."""
+def load_graph(args, path: str | None = None, *, colors: bool = True):
+    """Read the graph named by the options of :func:`add_graph_input_args` (or of
+    :func:`add_format_args`, at ``path``). ``colors=False`` ignores the file's colors,
+    for commands in which they play no part."""
     from rescon.io import read_graph
 
     return read_graph(
-        args.file,
+        args.file if path is None else path,
         fmt=args.fmt,
-        colors=args.colors,
-        color_attr=args.color_attr,
+        colors=getattr(args, "colors", None) if colors else None,
+        color_attr=getattr(args, "color_attr", "color") if colors else None,
         # None: let the format decide (GraphML/GML/JSON say it themselves)
         directed=True if args.directed else None,
     )

@@ -10,8 +10,10 @@ from __future__ import annotations
 import argparse
 
 from rescon.cli._common import (
+    add_graph_input_args,
     check_graph_out,
     check_time_limit_flag,
+    load_graph,
     print_json,
     write_result_graph,
 )
@@ -37,15 +39,18 @@ def register(subparsers) -> None:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("file", metavar="FILE", help="graph file")
+    add_graph_input_args(
+        p, colors_help="colors file (JSON node -> color, or CSV): kept in the --out graph"
+    )
     p.add_argument("--target", required=True, help="rs=R,S, r=R or F_total=F (classic)")
     p.add_argument("--method", default="auto", choices=("auto", "exact", "heuristic"))
     p.add_argument(
         "--time-limit",
         type=float,
         metavar="SEC",
-        help="seconds for the search; past it, the best augmentation found so far is reported "
-        "as not proven minimal (inf: no limit)",
+        help="seconds for the search (exact can take minutes on sparse graphs past about 10 "
+        "nodes); past it, the best augmentation found so far is reported as not proven "
+        "minimal (inf: no limit)",
     )
     p.add_argument("--out", metavar="FILE", help="write the augmented graph here")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -55,15 +60,26 @@ def register(subparsers) -> None:
 def run(args) -> int:
     """Run ``rescon augment``."""
     from rescon.design import min_edge_augmentation
-    from rescon.io import read_graph
+    from rescon.errors import GraphInputError
 
     check_time_limit_flag(args.time_limit)
-    net = read_graph(args.file)
+    dropped = []
+    try:
+        net = load_graph(args)
+    except GraphInputError as exc:
+        if args.colors is not None:
+            raise
+        # colors play no part in a classic target: a file whose colors cannot be read
+        # (some node without one) is augmented without them, and says so
+        net = load_graph(args, colors=False)
+        dropped.append(f"the file's colors are not kept ({exc})")
     # before the search; the augmented graph keeps the input's colors
     check_graph_out(args.out, colored=net.n_colors > 1)
     res = min_edge_augmentation(net, args.target, method=args.method, time_limit=args.time_limit)
     out = write_result_graph(res, args)
+    notes = list(dict.fromkeys([*net.notes, *dropped, *res.notes]))
     if args.json:
+        out["notes"] = notes
         print_json(out)
     elif res.feasible is False:
         print(f"impossible: {res.reason}")
@@ -75,5 +91,7 @@ def run(args) -> int:
         )
         for u, v in res.added_edges:
             print(f"  {u} -- {v}")
+    if notes and not args.json:
+        print("notes: " + "; ".join(notes))
     # an augmentation not proven to meet the target is not a success
     return 0 if res.feasible else 1

@@ -11,8 +11,10 @@ from __future__ import annotations
 import argparse
 
 from rescon.cli._common import (
+    add_format_args,
     check_graph_out,
     check_time_limit_flag,
+    load_graph,
     print_json,
     write_result_graph,
 )
@@ -115,6 +117,7 @@ def register(subparsers) -> None:
         help="write the colored graph here (format by extension, GraphML default)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_format_args(p)
     p.set_defaults(run=run)
 
 
@@ -122,13 +125,14 @@ def run(args) -> int:
     """Run ``rescon design``."""
     from rescon.design import design_coloring
     from rescon.errors import GraphInputError
-    from rescon.io import LabelMatcher, read_colors, read_graph
+    from rescon.io import LabelMatcher, read_colors
 
     if args.k < 1:
         raise GraphInputError(f"--colors must be >= 1, got {args.k}")
     check_time_limit_flag(args.time_limit)
     check_graph_out(args.out, colored=args.k > 1)
-    net = read_graph(args.file)
+    # the file's own colors play no part (partial ones included): --fixed keeps colors
+    net = load_graph(args, colors=False)
     fixed = None
     if args.fixed:
         source = f"--fixed file {args.fixed!r}"
@@ -147,7 +151,9 @@ def run(args) -> int:
         seed=args.seed,
     )
     out = write_result_graph(res, args)
+    notes = list(dict.fromkeys([*net.notes, *res.notes]))
     if args.json:
+        out["notes"] = notes
         print_json(out)
     else:
         if res.feasible is False:
@@ -172,6 +178,8 @@ def run(args) -> int:
             elif res.coloring is not None:
                 for v, c in res.coloring.items():
                     print(f"  {v}\t{c}")
+        if notes:
+            print("notes: " + "; ".join(notes))
     if res.network is None:
         return 1
     return 0

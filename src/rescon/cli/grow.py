@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from rescon.cli._common import check_graph_out, print_json
+from rescon.cli._common import add_format_args, check_graph_out, load_graph, print_json
 
 EPILOG = """\
 targets and rules:
@@ -17,9 +17,9 @@ targets and rules:
         rule ii   max(R,S) of one color + 1 of another
         rule iii  three neighbours of distinct colors
   --target r=R     R-robust with coloring: rule i = R neighbours of any color, rule iii
-  --target mono    K5 with 5 colors, each new node joined to 3 distinct colors (--rule ignored;
+  --target mono    K5 with 5 colors, each new node joined to 3 distinct colors (no --rule;
                    new nodes draw their color from --colors K >= 5, default 5)
-  --classic        classic (R,S)-robust: R+S-1 neighbours (LeBlanc et al. 2013)
+  --classic        classic (R,S)-robust: R+S-1 neighbours (LeBlanc et al. 2013; no --rule)
   --rule mixed     an applicable rule at random for each node (default)
 
 --nodes N is the number of nodes of the final graph (start graph included).
@@ -44,7 +44,11 @@ def register(subparsers) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--target", required=True, help="rs=R,S, F_total=F, r=R or mono")
-    p.add_argument("--rule", default="mixed", choices=("i", "ii", "iii", "mixed"))
+    p.add_argument(
+        "--rule",
+        choices=("i", "ii", "iii", "mixed"),
+        help="growth rule of Theorem 2 (default: mixed)",
+    )
     p.add_argument("--nodes", type=int, required=True, help="number of nodes of the result")
     p.add_argument(
         "--colors",
@@ -58,6 +62,7 @@ def register(subparsers) -> None:
     p.add_argument("--start", metavar="FILE", help="start graph (must meet the target)")
     p.add_argument("--out", metavar="FILE", required=True, help="output graph file")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
+    add_format_args(p, of="--start file's")
     p.set_defaults(run=run)
 
 
@@ -71,7 +76,7 @@ def run(args) -> int:
         parse_target,
     )
     from rescon.errors import GraphInputError
-    from rescon.io import read_graph, write_graph
+    from rescon.io import write_graph
 
     tgt = parse_target(args.target)
     if tgt.maximize:
@@ -80,10 +85,18 @@ def run(args) -> int:
         raise GraphInputError(f"--colors must be >= 1, got {args.colors}")
     if args.classic and args.colors is not None:
         raise GraphInputError("--classic grows a one-color graph; it takes no --colors")
+    if args.classic and tgt.kind == "mono":
+        raise GraphInputError("--target mono is a colored notion; it has no --classic growth")
+    if args.rule is not None and (args.classic or tgt.kind == "mono"):
+        which = "--classic" if args.classic else "--target mono"
+        raise GraphInputError(f"{which} grows by its own rule; it takes no --rule")
+    rule = args.rule or "mixed"
     n_colors = args.colors
     # before the growth: a one-color growth (classic, or --colors 1) may go to an edge list
     check_graph_out(args.out, colored=not args.classic and args.colors != 1)
-    start = read_graph(args.start) if args.start else None
+    if not args.start and (args.fmt or args.directed):
+        raise GraphInputError("--format and --directed describe the --start file; give --start")
+    start = load_graph(args, args.start) if args.start else None
     r, s = int(tgt.r or 1), int(tgt.s or 1)
     if tgt.kind == "mono":
         if start is not None:
@@ -95,25 +108,27 @@ def run(args) -> int:
         else:
             con = grow_classic_rs(r, s, args.nodes, seed=args.seed, start=start)
     elif tgt.kind == "r":
-        if args.rule == "ii":
+        if rule == "ii":
             raise GraphInputError("rule 'ii' is for rs targets; r targets take i, iii or mixed")
         con = grow_r_colored(
-            r, args.nodes, rule=args.rule, n_colors=n_colors or 3, seed=args.seed, start=start
+            r, args.nodes, rule=rule, n_colors=n_colors or 3, seed=args.seed, start=start
         )
     else:
         con = grow_rs_colored(
-            r, s, args.nodes, rule=args.rule, n_colors=n_colors or 3, seed=args.seed, start=start
+            r, s, args.nodes, rule=rule, n_colors=n_colors or 3, seed=args.seed, start=start
         )
     write_graph(con.network, args.out)
+    notes = list(dict.fromkeys([*(start.notes if start is not None else ()), *con.notes]))
     if args.json:
         d = con.to_dict()
         d["out"] = args.out
+        d["notes"] = notes
         print_json(d)
     else:
         print(
             f"grew {con.network.n} nodes, {con.network.n_edges} edges, "
             f"guaranteed {tgt.describe() if con.guarantee is None else con.guarantee.describe()}; written to {args.out}"
         )
-        for note in con.notes:
+        for note in notes:
             print(f"  {note}")
     return 0

@@ -67,8 +67,8 @@ def f_total(
 
     ``start`` is a value known to hold (or -1). Returns ``(value, proven)``. Colored
     robustness at (n, n) implies it for every (r, s) (SPEC §2), so reaching F = n - 1 means
-    unbounded; classic (r, s)-robustness fails for r > ceil(n/2) (K_n is the best case), so
-    the classic loop ends by itself. Past the exact engine each check gets the time left
+    unbounded; classic (r, s)-robustness fails for r > ceil(n/2) (K_n is the best case)
+    once there are two nodes, and one node (no pair at all) is unbounded either way. Past the exact engine each check gets the time left
     before ``deadline`` (``perf_counter`` seconds); when it runs out the value is the largest
     F proven so far, with ``proven`` False.
     """
@@ -76,7 +76,7 @@ def f_total(
     F = max(start, -1)
     proven_all = True
     while True:
-        if colored and net.n <= F + 1:
+        if net.n <= F + 1:
             return None, proven_all
         holds, _, proven = check(net, notion, F + 2, F + 2, time_limit=remaining(deadline))
         proven_all = proven_all and proven

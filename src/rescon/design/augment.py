@@ -275,13 +275,16 @@ def min_edge_augmentation(
     Parameters
     ----------
     G : networkx graph or Network
-        Its colors play no part (classic notions; partial colors are fine); the
-        augmented network keeps them.
+        Its colors play no part (classic notions). The augmented network keeps them when
+        every node has one; partial colors are accepted and dropped, with a note.
     target : str or Target
         ``rs=R,S``, ``r=R`` or ``F_total=F`` (read as classic; ``mono`` is refused).
     method : {"auto", "exact", "heuristic"}
         ``"auto"``: exact up to :data:`EXACT_AUGMENT_MAX_NODES` nodes; ``"exact"`` takes at
-        most the exact engine's limit (30 nodes).
+        most the exact engine's limit (30 nodes). The exact search is fast on dense graphs
+        (the paper's 8-node Fig. 3(a): about 2 s) but can take minutes on sparse ones past
+        about 10 nodes, where many edges are missing (a 10-node path to 2-robust: about
+        20 s); a ``time_limit`` bounds it.
     time_limit : float, optional
         Seconds; an unfinished exact run falls back to the greedy answer, unproven. The
         heuristic defaults to 60 s (past the exact engine each of its checks is a solver
@@ -311,10 +314,12 @@ def min_edge_augmentation(
     if method not in _METHODS:
         raise GraphInputError(f"unknown method {method!r}; valid methods: {', '.join(_METHODS)}")
     time_limit = check_time_limit(time_limit)
+    dropped: list[str] = []
     try:
         user = as_network(G)
-    except GraphInputError:
+    except GraphInputError as exc:
         user = None  # e.g. partial colors: they play no part in a classic target
+        dropped.append(f"the input's colors are not kept ({exc})")
     net = as_network(G, color_attr=None)
     notion, r, s = tgt.params
     deadline = None if time_limit is None else t0 + time_limit
@@ -347,7 +352,7 @@ def min_edge_augmentation(
             str(tgt),
             reason,
             cert,
-            tuple(notes),
+            (*dropped, *notes),
         )
 
     full = _augmented(net, cands)

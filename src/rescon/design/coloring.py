@@ -235,6 +235,11 @@ def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
         costs = [cost[c] for c in pal_c]
     # keys as in colors files: the label itself, else the one label printing as the key
     match = LabelMatcher(net.labels)
+    if fixed is not None and not hasattr(fixed, "items"):
+        # dict() would also take a list of pairs, or fail on a string with a ValueError
+        raise GraphInputError(
+            f"`fixed` must be a mapping node -> color, got {type(fixed).__name__}"
+        )
     fixed = {match.find(v, "`fixed`"): c for v, c in dict(fixed or {}).items()}
     for v, c in fixed.items():
         if not _hashable(c):
@@ -1058,8 +1063,21 @@ def min_colors(
             )
         if res.feasible is None:
             all_proven = False
-    if last is None:
-        raise SolverError("min_colors ran out of time before trying any k")
+    if last is None:  # the time limit was gone before the first k: undecided, as in design
+        return ColoringResult(
+            None,
+            None,
+            {},
+            None,
+            False,
+            None,
+            method,
+            time.perf_counter() - t0,
+            0,
+            str(tgt),
+            start,
+            "time limit reached before any number of colors was tried",
+        )
     return ColoringResult(
         None,
         None,

@@ -140,7 +140,8 @@ def seed_graph(
     ``>= min_colors_present`` colors and ``>= min_nodes`` nodes (so that the chosen growth rule can start).
 
     Complete graphs are the natural seeds: K_m is ceil(m/2)-robust, and K_m with m >= 3
-    distinct colors is (r, s)-robust with coloring for every r and s.
+    distinct colors is (r, s)-robust with coloring for every r and s. K_1 has no pair of
+    sets, so it meets every target; ``min_nodes`` asks for a seed the growth rule can use.
     """
     target = parse_target(target)
     n_colors = _check_int("n_colors", n_colors, 1)
@@ -423,7 +424,8 @@ def mono_robust_growth(
         guarantee=parse_target("mono"),
         notes=(
             "seed: K5 with 5 distinct colors",
-            f"each new node attached to {n_attach} nodes covering 3 distinct colors",
+            f"each new node attached to {n_attach} nodes covering 3 distinct colors"
+            + (" (or to all nodes present, while fewer)" if n_attach > 5 else ""),
             f"new nodes' colors drawn from {n_colors} colors",
         ),
     )

@@ -58,6 +58,7 @@ def _finish(g: nx.Graph, colors: int | None, color_strategy: str, rng) -> Networ
         g.nodes[v].clear()
     net = as_network(g)
     if colors is not None:
+        colors = check_int("colors", colors, 1)  # named as the caller gave it, not `k`
         net = color_network(net, colors, strategy=color_strategy, seed=rng)
     return net
 
@@ -172,6 +173,10 @@ def erdos_renyi(
         raise GraphInputError("give exactly one of `p` and `avg_degree`")
     if avg_degree is not None:
         prob = _pos_real("avg_degree", avg_degree) / max(n - 1, 1)
+        if prob > 1:
+            raise GraphInputError(
+                f"`avg_degree` must be at most n - 1 = {n - 1} for n = {n}, got {avg_degree!r}"
+            )
     else:
         prob = _real("p", p)
     if not 0 <= prob <= 1:
