@@ -480,7 +480,7 @@ def read_graph(
     *,
     fmt: str | None = None,
     colors: str | os.PathLike | Mapping[Hashable, Hashable] | None = None,
-    color_attr: str = "color",
+    color_attr: str | None = "color",
     directed: bool | None = None,
 ):
     """Read a graph file into a :class:`rescon.Network`.
@@ -494,8 +494,9 @@ def read_graph(
     colors : path-like or mapping, optional
         A colors file (JSON object or two-column CSV, see :func:`read_colors`) or a mapping
         ``node -> color``. Overrides the node attribute node by node.
-    color_attr : str, default "color"
-        Node attribute holding the color in the graph file.
+    color_attr : str or None, default "color"
+        Node attribute holding the color in the graph file; None ignores the file's colors
+        (a one-color network, even where only some nodes have a color).
     directed : bool, optional
         Edge lists: whether ``u v`` means the edge ``u -> v`` (default: undirected, unless
         the file carries the ``# rescon: directed=true`` line :func:`write_graph` writes).
