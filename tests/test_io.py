@@ -676,3 +676,42 @@ def test_atomic_write_goes_through_symlinks_and_into_fifos(tmp_path):
     private.chmod(0o600)
     atomic_write(private, b"y")
     assert private.stat().st_mode & 0o777 == 0o600 and private.read_bytes() == b"y"
+
+
+@pytest.mark.parametrize("into", ["file", "pipe"])
+def test_atomic_write_to_dev_stdout_keeps_what_was_printed(tmp_path, into):
+    """--out /dev/stdout, with stdout a file or a pipe: the payload goes through the
+    descriptor, between what the program printed before and after (the file is neither
+    replaced nor truncated)."""
+    import subprocess
+    import sys
+
+    code = (
+        "from rescon.io import atomic_write\n"
+        "print('before', flush=True)\n"
+        "atomic_write('/dev/stdout', b'PAYLOAD\\n')\n"
+        "print('after')\n"
+    )
+    if into == "file":
+        out = tmp_path / "out.txt"
+        with open(out, "wb") as fh:
+            subprocess.run([sys.executable, "-c", code], stdout=fh, check=True)
+        text = out.read_text()
+    else:
+        text = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout
+    assert text == "before\nPAYLOAD\nafter\n"
+
+
+def test_atomic_write_to_a_symlink_loop_is_an_error(tmp_path):
+    """A symlink loop is refused as open() would refuse it, naming the path; it is not
+    replaced by a regular file."""
+    from rescon.io import atomic_write
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.symlink_to(b)
+    b.symlink_to(a)
+    with pytest.raises(OSError, match="symbolic links") as info:
+        atomic_write(a, b"x")
+    assert info.value.filename == str(a) and a.is_symlink()

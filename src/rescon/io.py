@@ -59,6 +59,7 @@ import math
 import os
 import re
 import stat
+import sys
 import tempfile
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import replace
@@ -605,18 +606,28 @@ def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
     device or FIFO (``/dev/stdout``) is written in place, an existing file keeps its mode
     and a new one gets the umask's. A directory at ``path`` is an error naming ``path``."""
     path = Path(path)
-    if path.is_dir():
+    try:
+        st: os.stat_result | None = os.stat(path)  # follows links, /proc/self/fd/N too
+    except FileNotFoundError:
+        st = None  # a new file, or a link to one
+    except OSError as exc:  # e.g. a symlink loop
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
+    if st is not None and stat.S_ISDIR(st.st_mode):
         raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", str(path))
-    if path.is_symlink():
-        path = Path(os.path.realpath(path))
-    if path.exists() and not path.is_file():
-        # os.replace would put a regular file where the device or pipe was
+    if st is not None and _to_std_stream(st, payload):
+        return
+    real = Path(os.path.realpath(path))
+    if (st is not None and not stat.S_ISREG(st.st_mode)) or _is_special(path, real):
+        # a device or a pipe (/dev/stdout | cat), or a file a shell opened for us
+        # (/dev/stdout > f): os.replace would put a new file where it was, or unlink the
+        # one the descriptor writes to
         with open(path, "wb") as fh:
             fh.write(payload)
         return
+    path = real
     umask = os.umask(0)
     os.umask(umask)
-    mode = stat.S_IMODE(path.stat().st_mode) if path.exists() else 0o666 & ~umask
+    mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~umask
     directory = path.parent if str(path.parent) else Path(".")
     try:
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
@@ -635,6 +646,31 @@ def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _to_std_stream(st: os.stat_result, payload: bytes) -> bool:
+    """Write ``payload`` to our stdout or stderr if ``st`` is the file behind it
+    (/dev/stdout, /proc/self/fd/1): through the descriptor, after what was printed."""
+    for fd, stream in ((1, sys.stdout), (2, sys.stderr)):
+        try:
+            fst = os.fstat(fd)
+        except OSError:
+            continue
+        if (st.st_dev, st.st_ino) == (fst.st_dev, fst.st_ino):
+            stream.flush()
+            view = memoryview(payload)
+            while view:
+                view = view[os.write(fd, view) :]
+            return True
+    return False
+
+
+def _is_special(path: Path, real: Path) -> bool:
+    """A path into /dev or /proc (such as /dev/stdout), before or after its links."""
+    return any(
+        p.is_absolute() and len(p.parts) > 1 and p.parts[1] in ("dev", "proc")
+        for p in (path.absolute(), real)
+    )
 
 
 def _edgelist_token(label: Any, path: Path, sep: str) -> str:

@@ -363,7 +363,29 @@ def test_plot_filters_a_true_false_parameter_other_families_lack(tmp_path, capsy
     )
     cap = capsys.readouterr()
     assert {r["count"] for r in json.loads(cap.out)["tables"]["agreement_rate"]} == {1}
-    assert "1 row(s) left out: no directed" in cap.err
+    assert "1 rows left out: no directed" in cap.err
+    # the same when that x is cut into bins
+    assert (
+        main(
+            [
+                "plot",
+                db,
+                "--x",
+                "k",
+                "--y",
+                "agreement_rate",
+                "--bins",
+                "2",
+                "--json",
+                "--out",
+                str(tmp_path / "r.png"),
+            ]
+        )
+        == 0
+    )
+    cap = capsys.readouterr()
+    assert sum(r["count"] for r in json.loads(cap.out)["tables"]["agreement_rate"]) == 1
+    assert "2 rows left out: no k" in cap.err
 
 
 @pytest.mark.parametrize("value", ["nan", "inf", "0"])

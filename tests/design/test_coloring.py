@@ -81,8 +81,9 @@ def test_one_node_is_mono_chromatic_robust_with_any_number_of_colors():
     one.add_node("a")
     res = design_coloring(one, 5, "mono")
     assert res.feasible is True and res.proven_optimal
-    least = min_colors(one, "mono")
-    assert least.feasible is True and least.k == 1 and least.bound == 1
+    for max_k in (None, 3):
+        least = min_colors(one, "mono", max_k=max_k)
+        assert least.feasible is True and least.k == 1 and least.bound == 1
     two = nx.complete_graph(2)
     assert design_coloring(two, 5, "mono").feasible is False
 
@@ -181,14 +182,22 @@ def test_max_f_total_with_costs_is_the_cheapest_at_the_maximum(graph, k, cost):
 
 @pytest.mark.parametrize(
     ("cost", "least"),
-    [([1.0000002, 1.0000001], 4.0000004), ([1e-9, 1e-7, 0.3], 4e-9), ([0.1, 0.2], 0.4)],
+    [
+        ([1.0000002, 1.0000001], 4.0000004),
+        ([1e-9, 1e-7, 0.3], 4e-9),
+        ([0.1, 0.2], 0.4),
+        ([1.0, 0.1 + 0.2], 4 * (0.1 + 0.2)),
+        ([1.0, 1 / 3, 1 / 3 + 1e-16], 4 / 3),
+    ],
 )
 def test_costs_are_compared_exactly_as_decimals(cost, least):
-    """Costs that differ only in the 7th decimal, or span 1e-9..0.3, are still told apart:
-    K4 is (2,2)-robust with one color, so the cheapest color everywhere is optimal."""
+    """Costs that differ only in the 7th decimal, span 1e-9..0.3, or are computed floats
+    with 17 digits (0.1 + 0.2, 1/3) are still told apart and proven: K4 is (2,2)-robust
+    with one color, so the cheapest color everywhere is optimal. The bound is that cost."""
     res = design_coloring(nx.complete_graph(4), len(cost), "rs=2,2", cost=cost)
     assert res.feasible and res.proven_optimal and not res.notes
     assert res.figures["cost"] == pytest.approx(least, rel=1e-12)
+    assert res.bound == res.figures["cost"]
 
 
 def test_more_costed_colors_than_nodes():
@@ -327,3 +336,12 @@ def test_f_total_of_one_node_is_unbounded_both_ways():
     net = as_network(one)
     assert _engine.f_total(net, colored=False) == (None, True)
     assert _engine.f_total(net, colored=True) == (None, True)
+
+
+def test_heuristic_never_claims_a_cost_optimal():
+    """The local search does not minimise costs: with costs its max:F_total answer is not
+    proven optimal, even where F_total itself is (unbounded on K5 with three colors)."""
+    res = design_coloring(
+        nx.complete_graph(5), 3, "max:F_total", cost=[3, 1, 2], method="heuristic", time_limit=2
+    )
+    assert res.figures["colored.F_total"] is None and not res.proven_optimal

@@ -121,6 +121,9 @@ def test_config_yaml_aliases_are_reused_not_expanded():
         bomb += f"{name}: &{name} [{', '.join(['*' + prev] * 10)}]\n"
     with pytest.raises(GraphInputError, match=r"^cfg.yaml:\d+: \w: the config expands"):
         parse_config(bomb + BASE, source="cfg.yaml")
+    loop = "graphs: &g\n  - family: knn_ring\n    n: 10\n    k: *g\n"
+    with pytest.raises(GraphInputError, match=r"^cfg.yaml:1: graphs\[0\].k: a YAML alias"):
+        parse_config(loop, source="cfg.yaml")
 
 
 def test_config_design_methods_are_design_coloring_s():

@@ -51,15 +51,16 @@ def add_format_args(parser, *, of: str = "graph") -> None:
 
 
 def load_graph(args, path: str | None = None, *, colors: bool = True):
-    """Read the graph named by the options of :func:`add_graph_input_args` (or of
-    :func:`add_format_args`, at ``path``). ``colors=False`` ignores the file's colors,
-    for commands in which they play no part."""
+    """Read the graph named by the options of :func:`add_graph_input_args`, or the file
+    ``path`` with those of :func:`add_format_args` (the file's ``color`` attribute, no
+    colors file: there ``--colors`` is a number). ``colors=False`` ignores the file's
+    colors, for commands in which they play no part."""
     from rescon.io import read_graph
 
     return read_graph(
         args.file if path is None else path,
         fmt=args.fmt,
-        colors=getattr(args, "colors", None) if colors else None,
+        colors=args.colors if colors and path is None else None,
         color_attr=getattr(args, "color_attr", "color") if colors else None,
         # None: let the format decide (GraphML/GML/JSON say it themselves)
         directed=True if args.directed else None,

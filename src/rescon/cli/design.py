@@ -109,7 +109,9 @@ def register(subparsers) -> None:
         help="cost per node of each color: 1,2,5 or a=1,b=2,c=5 (cheapest wins)",
     )
     p.add_argument("--method", default="auto", choices=("auto", "exact", "heuristic"))
-    p.add_argument("--time-limit", type=float, metavar="SEC", help="seconds for the search")
+    p.add_argument(
+        "--time-limit", type=float, metavar="SEC", help="seconds for the search (inf: no limit)"
+    )
     p.add_argument("--seed", type=int, help="seed of the random starts / local search")
     p.add_argument(
         "--out",

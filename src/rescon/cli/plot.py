@@ -105,7 +105,8 @@ def run(args: argparse.Namespace) -> int:
                 if col == y and col in views.FIGURE_COLUMNS
                 else f"no {col}"
             )
-            print(f"rescon plot: note: {y}: {n} row(s) left out: {why}", file=sys.stderr)
+            unit = t.attrs.get("counts", "rows")
+            print(f"rescon plot: note: {y}: {n} {unit} left out: {why}", file=sys.stderr)
 
     from rescon.plotting.sweeps import plot_tables, save_figure
 

@@ -105,7 +105,7 @@ def register(subparsers) -> None:
         type=float,
         metavar="SEC",
         help="seconds for the robustness search behind --adversaries worst-case (past the "
-        "exact engine's reach); undecided within it: exit 3",
+        "exact engine's reach); undecided within it: exit 3 (inf: no limit)",
     )
     p.add_argument(
         "--early-stop",

@@ -25,6 +25,7 @@ engine in the loop) is used; its answers are never reported as proven optimal.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -144,7 +145,7 @@ class _Problem:
     # the costs as CP-SAT integers: cost_int[c] = cost[c] * cost_scale, exactly when
     # cost_exact (always, unless the costs span more than 2**53 of their finest decimal)
     cost_int: list[int] | None = None
-    cost_scale: float = 1.0
+    cost_scale: int | float = 1
     cost_exact: bool = True
 
     def __post_init__(self) -> None:
@@ -191,24 +192,39 @@ def _per_color(
     return vals, None
 
 
-#: largest total cost CP-SAT sees (integers this large are exact in float64 too)
-_COST_INT_MAX = 2**53
+#: largest total cost CP-SAT sees: its objective is a 64-bit integer, and this leaves
+#: headroom for its own sums
+_COST_INT_MAX = 2**62
 
 
-def _integer_costs(costs: list[float], n: int) -> tuple[list[int], float, bool]:
+def _integer_costs(costs: list[float], n: int) -> tuple[list[int], int | float, bool]:
     """CP-SAT's integer costs: each cost times a common scale, with ``exact`` True when
-    the scaling is exact for the decimals the costs print as (1.0000002 and 1e-9 included),
-    False when the costs span too many orders of magnitude and had to be rounded."""
+    the scaling is exact for the decimals the costs print as (1.0000002, 1e-9, 1/3 and
+    0.1 + 0.2 included, on graphs of up to hundreds of nodes), False when those decimals
+    need more than 64-bit totals and the costs had to be rounded."""
     from fractions import Fraction
     from math import lcm
 
+    n = max(n, 1)
     exact = [Fraction(repr(c)) for c in costs]  # the shortest decimal of each float
     den = lcm(*(f.denominator for f in exact))
     ints = [int(f * den) for f in exact]
-    if max(ints) * max(n, 1) <= _COST_INT_MAX:
-        return ints, float(den), True
-    factor = (_COST_INT_MAX // max(n, 1)) / max(costs)
+    # CP-SAT refuses an objective whose coefficients could sum past int64: n x sum(ints)
+    if n * sum(ints) <= _COST_INT_MAX:
+        return ints, den, True
+    factor = ((_COST_INT_MAX - n * len(costs)) // (n * len(costs))) / max(costs)
     return [round(c * factor) for c in costs], factor, False
+
+
+def _cost_below(total: int, scale: int | float) -> float:
+    """``total / scale`` as a float no larger than the exact quotient (a lower bound must
+    not round up past the cost it bounds)."""
+    from fractions import Fraction
+    from math import inf, nextafter
+
+    exact = Fraction(total) / Fraction(scale)
+    out = float(exact)
+    return nextafter(out, -inf) if out > exact else out
 
 
 def _hashable(x: Any) -> bool:
@@ -433,13 +449,6 @@ class _Cegar:
                 for cc in range(self.prob.k):
                     self.model.add_hint(self.x[v][cc], int(cc == c))
         status = solve_cpsat(self.solver, self.model)
-        bound = None
-        if (
-            self.prob.cost_exact
-            and self.prob.cost is not None
-            and status in (cp.OPTIMAL, cp.FEASIBLE)
-        ):
-            bound = self.solver.best_objective_bound / self.prob.cost_scale
         if status == cp.INFEASIBLE:
             return "infeasible", None, None
         if status == cp.MODEL_INVALID:
@@ -455,6 +464,16 @@ class _Cegar:
         )
         # optimal for rounded costs is not optimal for the costs given
         optimal = status == cp.OPTIMAL and self.prob.cost_exact
+        bound = None
+        if self.prob.cost is None:
+            pass
+        elif optimal:  # the optimum itself, summed as the reported cost is
+            bound = float(sum(self.prob.cost[int(c)] for c in cols))
+        elif self.prob.cost_exact:
+            # CP-SAT's bound is a double, perhaps rounded up past the integer it stands for
+            b = self.solver.best_objective_bound
+            total = max(0, math.floor(b - math.ulp(b)))
+            bound = _cost_below(total, self.prob.cost_scale)
         return ("optimal" if optimal else "feasible"), cols, bound
 
 
@@ -728,11 +747,12 @@ def _result(
     deadline=None,
 ) -> ColoringResult:
     lab = None if cols is None else prob.labelled(cols)
-    if cols is not None and not prob.cost_exact:
+    if cols is not None and not prob.cost_exact and method == "exact":
         notes = (
             *notes,
-            "the costs span too many orders of magnitude for CP-SAT's integers and were "
-            "rounded: the cost is minimal for the rounded costs, not proven for these",
+            "the costs need more digits (or orders of magnitude) than CP-SAT's 64-bit "
+            "integers hold and were rounded: the cost is minimal for the rounded costs, "
+            f"within {prob.net.n / prob.cost_scale:.3g} of the least for these",
         )
     return ColoringResult(
         lab,
@@ -994,6 +1014,8 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
             proven = proven and optimal
         else:
             proven = False
+    if prob.cost is not None and method != "exact":
+        proven = False  # the local search never minimises the cost
     return _result(prob, best, tgt, True, proven, bound, method, t0, its, notes=notes)
 
 
@@ -1031,8 +1053,10 @@ def min_colors(
         res = design_coloring(
             net, max_k, tgt, fixed=fixed, method=method, time_limit=time_limit, seed=seed
         )
-        # feasible here only on one node (no pair at all), where max_k = 1 is the least
-        return replace(res, bound=max_k) if res.feasible and res.proven_optimal else res
+        # feasible here only on one node (no pair at all): one color is the least
+        if res.feasible and res.proven_optimal:
+            return replace(res, bound=1, k=1)
+        return res
     deadline = None if time_limit is None else t0 + time_limit
     for k in range(start, max_k + 1):
         left = _engine.remaining(deadline)

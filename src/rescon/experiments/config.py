@@ -42,8 +42,9 @@ Meaning of one task (see :mod:`rescon.experiments.tasks`): build the graph of
 robustness figures, then attack it with ``F`` adversaries (``attack``) and run ``algorithm``.
 The graph depends only on ``(family, n, params, seed)``, so 1 color versus k colors and
 W-MSR versus RCP-C are compared on the same graphs; the simulation seed leaves out the
-algorithm, so W-MSR and RCP-C runs are paired: same initial values and, except for
-``worst_case`` (whose attack is built for the algorithm), the same adversaries.
+algorithm, so W-MSR and RCP-C runs are paired: same adversaries and initial values,
+except where ``worst_case`` builds its attack (adversaries and initial values) from a
+certificate, which is found for each algorithm.
 
 Every error is a :class:`~rescon.errors.GraphInputError` naming the file, the key path and
 its line, e.g. ``sweep.yaml:7: graphs[0].family: unknown family 'ring' (valid: ...)``.
@@ -177,12 +178,20 @@ def _load_yaml(text: str, source: str) -> tuple[Any, _Doc]:
     # values the aliases stand for, so that nested aliases ("billion laughs") are refused
     # instead of expanded.
     built: dict[int, tuple[Any, int]] = {}
+    open_nodes: set[int] = set()
 
     def build(node: Any, path: tuple) -> Any:
         doc.lines.setdefault(path, node.start_mark.line + 1)
         if id(node) in built:
             return built[id(node)][0]
+        if id(node) in open_nodes:
+            raise GraphInputError(
+                f"{source}:{node.start_mark.line + 1}: {_fmt_path(path)}: a YAML alias "
+                "refers to a value that contains it"
+            )
+        open_nodes.add(id(node))
         value = build_new(node, path)
+        open_nodes.discard(id(node))
         children = (
             [v for _, v in node.value]
             if isinstance(node, yaml.MappingNode)
@@ -299,7 +308,8 @@ class Task:
     @property
     def simulation_key(self) -> str:
         """Hash of the parameters but the algorithm: the seed of the simulation, so that
-        W-MSR and RCP-C face the same adversaries and initial values (paired runs)."""
+        W-MSR and RCP-C face the same adversaries and initial values (paired runs; a
+        certificate attack of ``worst_case`` is the exception, built for each)."""
         d = self.to_dict()
         del d["algorithm"]
         return stable_hash(d)
@@ -501,14 +511,17 @@ def _product(sizes) -> int:
 def _no_repeated_graphs(doc: _Doc, graphs: tuple[GraphSpec, ...]) -> None:
     """Two entries of one family with the same parameters and overlapping axes would give
     the same tasks twice."""
+    seen: dict[tuple, list[int]] = {}
     for i, g in enumerate(graphs):
-        for j, h in enumerate(graphs[:i]):
-            if g.family != h.family or [k for k, _ in g.params] != [k for k, _ in h.params]:
-                continue
-            ns = [n for n in g.n if n in h.n]
-            common = [
-                [v for v in a if v in b] for (_, a), (_, b) in zip(g.params, h.params, strict=True)
-            ]
+        kind = (g.family, tuple(k for k, _ in g.params))
+        for j in seen.setdefault(kind, []):
+            h = graphs[j]
+            hn = set(h.n)
+            ns = [n for n in g.n if n in hn]
+            common = []
+            for (_, a), (_, b) in zip(g.params, h.params, strict=True):
+                bs = set(b)
+                common.append([v for v in a if v in bs])
             if ns and all(common):
                 point = ", ".join(
                     [
@@ -521,6 +534,7 @@ def _no_repeated_graphs(doc: _Doc, graphs: tuple[GraphSpec, ...]) -> None:
                     f"repeats graph points of graphs[{j}] (at {doc.where(('graphs', j))}), "
                     f"e.g. {g.family} {point}",
                 )
+        seen[kind].append(i)
 
 
 def _unknown_keys(doc: _Doc, path: tuple, data: dict, valid: tuple[str, ...]) -> None:

@@ -172,7 +172,8 @@ def connect_readonly(path: str | Path) -> sqlite3.Connection:
 def _schema_message(path: str | Path, meta: Mapping[str, str]) -> str:
     return (
         f"{path}: rescon results database of schema version "
-        f"{meta.get('schema_version')!r}; this rescon reads version {SCHEMA_VERSION}"
+        f"{meta.get('schema_version')!r} (written by rescon "
+        f"{meta.get('rescon_version', '?')}); this rescon reads version {SCHEMA_VERSION}"
     )
 
 

@@ -1511,7 +1511,9 @@ def reproduce(
     # a figure or graph of an earlier run that this one did not write would sit beside the
     # new report as if it belonged to it
     for rel in sorted(previous - ctx.written):
-        (out / rel).unlink(missing_ok=True)
+        stale = out / rel
+        if stale.is_symlink() or stale.is_file():  # a directory of that name is not ours
+            stale.unlink(missing_ok=True)
     return report
 
 

@@ -32,8 +32,8 @@ creation. So the graph of ``(family, n, params, seed)`` is the same for every co
 attack and algorithm, and a task computes the same row in any process, in any order.
 
 The simulation seed hashes every parameter but the algorithm, so W-MSR and RCP-C runs of
-the same grid point are paired (same initial values, same adversaries unless the attack is
-``worst_case``).
+the same grid point are paired (same adversaries and initial values, except where
+``worst_case`` sends a certificate attack, which is built for each algorithm).
 
 The executor runs one *job* per colored graph (:func:`run_job`): its tasks share the graph,
 the coloring and the figures, which are computed once.

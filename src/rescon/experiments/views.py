@@ -246,7 +246,8 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         Rows without a ``y`` (e.g. a figure not proven within a time limit: NULL, with its
         bounds in ``<figure>_lower`` / ``_upper``) or without an ``x`` or ``by`` (a parameter
         of another family) are left out; ``result.attrs["left_out"]`` says how many
-        for each reason.
+        for each reason, counted as ``result.attrs["counts"]`` says (``"rows"`` or
+        ``"colored graphs"``).
 
     Raises
     ------
@@ -280,10 +281,24 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         or not 1 <= bins <= MAX_BINS
     ):
         raise GraphInputError(f"`bins` must be an integer in 1..{MAX_BINS}, got {bins!r}")
-    if source in COLORED_GRAPH_COLUMNS and "coloring_key" in df.columns:
+    per_graph = source in COLORED_GRAPH_COLUMNS and "coloring_key" in df.columns
+    if per_graph:
         keep = ~df.duplicated(subset=["coloring_key", *(c for c in (x, by) if c is not None)])
         df, values = df[keep], values[keep]
-    work = pd.DataFrame({"_y": values.astype(float)})
+    # rows without y, x or by first, so that binning sees only values
+    left_out = {}
+    for name in (y, x, by):
+        if name is not None:
+            col = values if name == y else df[name]
+            missing = col.isna().to_numpy(dtype=bool)
+            left_out[name] = int(missing.sum())
+            df, values = df[~missing], values[~missing]
+    if df.empty:
+        why = ", ".join(f"{n} rows without {c}" for c, n in left_out.items() if n)
+        if source in _FIGS:
+            why += f"; a figure not proven is NULL, its bounds are in {y}_lower / {y}_upper"
+        raise GraphInputError(f"no row has both {y!r} and {x!r} to aggregate ({why})")
+    work = pd.DataFrame({"_y": values.astype(float).to_numpy()})
     xs = df[x]
     if (
         pd.api.types.is_numeric_dtype(xs.dtype)
@@ -292,28 +307,18 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     ):
         cut = pd.cut(xs.astype(float), bins=bins or 10)
         xs = cut.map(lambda iv: iv.mid).astype(float)
-    work["_x"] = xs.values
+    work["_x"] = xs.to_numpy()
     keys = ["_x"]
     if by is not None:
-        work["_by"] = df[by].values
+        work["_by"] = df[by].to_numpy()
         keys = ["_by", "_x"]
-    left_out = {}
-    for key, name in (("_y", y), ("_x", x), ("_by", by)):
-        if key in work:
-            missing = work[key].isna()
-            left_out[name] = int(missing.sum())
-            work = work[~missing]
-    if work.empty:
-        why = ", ".join(f"{n} rows without {c}" for c, n in left_out.items() if n)
-        if source in _FIGS:
-            why += f"; a figure not proven is NULL, its bounds are in {y}_lower / {y}_upper"
-        raise GraphInputError(f"no row has both {y!r} and {x!r} to aggregate ({why})")
     grouped = work.groupby(keys, observed=True)["_y"]
     out = grouped.agg(["mean", "sem", "count"]).reset_index()
     out = out.rename(columns={"_x": x, "_by": by, "mean": y, "sem": f"{y}_sem"})
     out[f"{y}_sem"] = out[f"{y}_sem"].fillna(0.0)
     out = out.sort_values([c for c in (by, x) if c is not None]).reset_index(drop=True)
     out.attrs["left_out"] = {c: n for c, n in left_out.items() if n}
+    out.attrs["counts"] = "colored graphs" if per_graph else "rows"
     return out
 
 
