@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from rescon._lazy import lazy_exports
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 # name -> module that defines it; resolved on first attribute access (PEP 562) so that the
 # package import does not compile numba kernels or import matplotlib/ortools/dask.
