@@ -345,3 +345,14 @@ def test_heuristic_never_claims_a_cost_optimal():
         nx.complete_graph(5), 3, "max:F_total", cost=[3, 1, 2], method="heuristic", time_limit=2
     )
     assert res.figures["colored.F_total"] is None and not res.proven_optimal
+
+
+def test_heuristic_keeps_a_candidate_whose_check_did_not_finish(monkeypatch):
+    """When the engine cannot decide a candidate within the time left, the local search
+    returns it unverified (feasible None, a reason saying so) instead of dropping it."""
+    from rescon.design import _engine
+
+    monkeypatch.setattr(_engine, "check", lambda *a, **k: (None, None, False))
+    res = design_coloring(nx.cycle_graph(8), 3, "F_total=1", method="heuristic", time_limit=5)
+    assert res.feasible is None and not res.proven_optimal
+    assert res.coloring is not None and "did not finish" in res.reason

@@ -83,3 +83,43 @@ def test_fills_follow_sorted_color_labels():
         to_rgba(p[1]),
     ]
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["C1 (1)", "C2 (1)", "C3 (1)"]
+
+
+def test_trajectories_use_the_fills_of_the_network_drawing():
+    """A Fig. 6-style pair (network + trajectories) shares one key: a color has the same
+    fill in both, whatever the node order."""
+    import rescon
+
+    g = nx.complete_graph(4)
+    nx.set_node_attributes(g, {0: "b", 1: "a", 2: "a", 3: "b"}, "color")
+    traj = rescon.simulate(g, F=0, steps=5, seed=1).plot()
+    drawn = {ln.get_label(): ln.get_color() for ln in traj.get_lines() if ln.get_label()[0] != "_"}
+    legend = draw_network(g).get_legend()
+    net_fills = {
+        t.get_text().split(" ")[0]: h.get_markerfacecolor()
+        for t, h in zip(legend.get_texts(), legend.legend_handles, strict=True)
+    }
+    assert drawn == {f"color {c}": net_fills[c] for c in ("a", "b")}
+    assert list(drawn) == ["color a", "color b"]
+
+
+def test_trajectory_coordinate_is_checked_and_named():
+    """plot(coordinate=k) names the coordinate in the title of a vector run and refuses
+    one the states do not have."""
+    import rescon
+    from rescon.errors import GraphInputError
+
+    res = rescon.simulate(nx.complete_graph(4), F=0, steps=5, seed=1, dim=2)
+    assert res.plot(coordinate=1).get_title().endswith("coordinate 1")
+    with pytest.raises(GraphInputError, match=r"`coordinate` must be in 0..1"):
+        res.plot(coordinate=5)
+
+
+def test_large_drawings_use_the_graph_positions_and_smaller_unlabelled_nodes():
+    """A random geometric graph is drawn at its own positions; past 40 nodes labels are
+    left out and nodes shrink."""
+    g = nx.random_geometric_graph(60, 0.2, seed=1)
+    ax = draw_network(g)
+    xy = ax.collections[-1].get_offsets()
+    assert tuple(xy[0]) == pytest.approx(tuple(g.nodes[0]["pos"]))
+    assert not ax.texts and ax.collections[-1].get_sizes()[0] < 420

@@ -267,3 +267,29 @@ def test_verify_certificate_refuses_unhashable_members():
     """A certificate whose sets hold lists is a one-line error, not a TypeError."""
     with pytest.raises(GraphInputError, match="collections of node labels"):
         api.verify_certificate(nx.complete_graph(5), ([[0]], [1]), "classic_r", r=2)
+
+
+def test_max_s_past_the_exact_engine_shares_one_time_limit(monkeypatch):
+    """max_s on a backend: s = 1 (plain r-robustness) is checked first, then a binary
+    search, and every check gets what is left of the one time limit, not all of it."""
+    import networkx as nx
+
+    from rescon.robustness import api
+    from rescon.robustness.results import Certificate, CheckResult
+
+    asked: list[tuple[int, float]] = []
+
+    def fake(net, notion, r, s, *, method, time_limit):
+        asked.append((s, time_limit))
+        if s <= 3:
+            return CheckResult(notion, r, s, True, None, True, method, 0.0)
+        return CheckResult(
+            notion, r, s, False, Certificate.from_labels([0], [1]), True, method, 0.0
+        )
+
+    monkeypatch.setattr(api, "is_robust", fake)
+    fig = api.max_s(nx.complete_graph(40), 2, method="cpsat", time_limit=50.0)
+    assert fig.value == 3 and fig.proven
+    assert asked[0][0] == 1
+    limits = [t for _, t in asked]
+    assert all(b < a for a, b in zip(limits, limits[1:], strict=False)) and limits[0] <= 50.0

@@ -40,7 +40,8 @@ JSON: "coloring" is a list of [node, color] pairs (labels as in the file); "figu
 "colored.F_total" (null = unbounded), "target_met", "colors_used", "largest_class" (and
 "cost"); "bound" is the proven upper bound on F_total for max:F_total.
 
-exit codes: 0 found (written to --out), 1 proven infeasible or undecided, 2 bad input."""
+exit codes: 0 found (written to --out), 1 proven infeasible or undecided (an unverified
+candidate coloring is still printed and written), 2 bad input."""
 
 
 def _per_color(text: str | None, what: str):
@@ -164,8 +165,9 @@ def run(args) -> int:
             print(f"undecided: {res.reason}")
         else:
             F = res.figures.get("colored.F_total")
+            head = "coloring found" if res.feasible else f"undecided: {res.reason}; candidate"
             print(
-                f"coloring found ({res.method}, {res.iterations} engine calls, "
+                f"{head} ({res.method}, {res.iterations} engine calls, "
                 f"{res.seconds:.2f} s); proven optimal: {res.proven_optimal}"
             )
             print(
@@ -182,6 +184,7 @@ def run(args) -> int:
                     print(f"  {v}\t{c}")
         if notes:
             print("notes: " + "; ".join(notes))
-    if res.network is None:
+    # a coloring whose check did not finish is a candidate, not a success
+    if res.network is None or not res.feasible:
         return 1
     return 0

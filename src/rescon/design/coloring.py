@@ -670,6 +670,10 @@ def _heuristic(
         its += 1
         if holds:
             return col, proven, its
+        if holds is None:
+            # the check ran out of time (it had all that was left): the candidate is
+            # returned unverified rather than thrown away
+            return col, False, its
         if pair is None:
             break
         ev.add(pair[0].tolist(), pair[1].tolist())
@@ -924,6 +928,10 @@ def design_coloring(
         "heuristic",
         t0,
         its,
+        None
+        if proven
+        else "a candidate coloring was found, but checking it did not finish "
+        "within the time limit (not verified)",
         deadline=deadline,
     )
 

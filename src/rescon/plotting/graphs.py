@@ -79,8 +79,9 @@ def draw_network(
     pos: Mapping[Hashable, tuple[float, float]] | None = None,
     title: str | None = None,
     color_attr: str = "color",
-    node_size: float = 420.0,
+    node_size: float | None = None,
     adversary_label: str = "adversary",
+    show_labels: bool | None = None,
 ):
     """Draw a network with nodes filled by their color, labels shown and a color legend.
 
@@ -96,8 +97,13 @@ def draw_network(
     adversaries : iterable of labels, optional
         Drawn with a thick black ring and a bold label; listed in the legend.
     pos : mapping label -> (x, y), optional
-        Node positions; default :func:`circular_positions` (up to 24 nodes, like the
-        paper's small examples) or a seeded spring layout.
+        Node positions; default: a networkx graph's ``pos`` node attribute when every node
+        has one (e.g. ``nx.random_geometric_graph``), else :func:`circular_positions` (up
+        to 24 nodes, like the paper's small examples) or a seeded spring layout.
+    node_size : float, optional
+        Marker area; default 420 up to 24 nodes, smaller beyond (readable at hundreds).
+    show_labels : bool, optional
+        Write each node's label on it; default up to 40 nodes.
     title : str, optional
         Axes title.
     adversary_label : str, default "adversary"
@@ -121,9 +127,18 @@ def draw_network(
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
 
+    given = net
     net = as_network(net, color_attr=color_attr)
     if ax is None:
         _, ax = new_figure()
+    if pos is None and hasattr(given, "nodes") and not isinstance(given, Network):
+        attr = dict(given.nodes(data="pos"))
+        if attr and all(p is not None for p in attr.values()):
+            pos = {lab: tuple(xy[:2]) for lab, xy in attr.items()}
+    if node_size is None:
+        node_size = 420.0 if net.n <= 24 else max(15.0, 420.0 * 24 / net.n)
+    if show_labels is None:
+        show_labels = net.n <= 40
     if pos is None:
         if net.n <= 24:
             pos = circular_positions(net)
@@ -158,7 +173,7 @@ def draw_network(
     edgecolors = ["black" if lab in adv else "#333333" for lab in net.labels]
     widths = [3.0 if lab in adv else 1.0 for lab in net.labels]
     ax.scatter(xs, ys, s=node_size, c=fills, edgecolors=edgecolors, linewidths=widths, zorder=3)
-    for lab, x, y in zip(net.labels, xs, ys, strict=True):
+    for lab, x, y in zip(net.labels, xs, ys, strict=True) if show_labels else ():
         ax.text(
             x,
             y,

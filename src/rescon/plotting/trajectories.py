@@ -50,22 +50,35 @@ def plot_trajectories(
     require("matplotlib", "plot")
     from matplotlib.figure import Figure
 
+    from rescon.errors import GraphInputError
+    from rescon.plotting.graphs import _color_ranks, palette
+
     traj = result._trajectories()  # a one-line error saying how to keep them
+    dim = traj.shape[2] if traj.ndim == 3 else 1
+    if isinstance(coordinate, bool) or not isinstance(coordinate, int | np.integer):
+        raise GraphInputError(f"`coordinate` must be an integer, got {coordinate!r}")
+    if not 0 <= coordinate < dim:
+        raise GraphInputError(
+            f"`coordinate` must be in 0..{dim - 1} (the states have {dim} coordinate(s)), "
+            f"got {coordinate}"
+        )
     if traj.ndim == 3:
         traj = traj[:, :, coordinate]
     if ax is None:
         ax = Figure(figsize=(7, 4)).add_subplot()
     steps = np.arange(traj.shape[0])
-    palette = [f"C{k}" for k in range(10)]
-    color_ids: dict = {}
+    # the fills of draw_network: ranked by color label, so both figures share one key
+    fills = palette()
+    distinct = tuple(dict.fromkeys(result.colors))
+    rank = dict(zip(distinct, _color_ranks(distinct), strict=True))
+    order = sorted(range(len(result.labels)), key=lambda i: rank[result.colors[i]])
     seen: set = set()
-    for i in range(len(result.labels)):
+    for i in order:
         col = result.colors[i]
-        cid = color_ids.setdefault(col, len(color_ids))
         if result.normal_mask[i]:
             label = f"color {col}" if legend and col not in seen else None
             seen.add(col)
-            ax.plot(steps, traj[:, i], color=palette[cid % 10], lw=1.2, label=label)
+            ax.plot(steps, traj[:, i], color=fills[rank[col] % len(fills)], lw=1.2, label=label)
         else:
             y = traj[:, i]
             if not np.isfinite(y).any():
@@ -96,7 +109,9 @@ def plot_trajectories(
             else f"no agreement (spread {result.final_spread:.3g})"
         )
         title = f"{result.algorithm.upper()}, F={result.F} ({result.model}): {verdict}"
-    ax.set_title(title)
+        if dim > 1:
+            title += f"; coordinate {coordinate}"
+    ax.set_title(title, fontsize="medium")
     if legend:
         ax.legend(loc="best", fontsize="small")
     return ax

@@ -26,6 +26,7 @@ does not reach 0. A "no" always carries a certificate in the user's labels.
 from __future__ import annotations
 
 import importlib
+import time
 from collections.abc import Callable, Hashable, Mapping
 from types import ModuleType
 from typing import Any
@@ -358,12 +359,17 @@ def max_s(
     ex = _exact_or_none(method, net)
     if ex is not None:
         return ex.s_figure(net, r_, colored=colored)
-    # other backends: binary search on s (monotone), keeping what is proven
+    # other backends: binary search on s (monotone), keeping what is proven; s = 1 first
+    # ((r, 1) is plain r-robustness, the cheapest check), and one deadline for the call
+    deadline = None if time_limit is None else time.perf_counter() + time_limit
     lo, hi, cert = 0, net.n + 1, None  # holds(lo) known ((r, 0) is vacuous); hi: top
     proven_top = False
+    mid = 1
     while hi - lo > 0:
-        mid = (lo + hi + 1) // 2
-        res = is_robust(net, notion, r_, mid, method=method, time_limit=time_limit)
+        left = None if deadline is None else deadline - time.perf_counter()
+        if left is not None and left <= 0:
+            return Figure.bounds(lo, None if cert is None else hi, cert)
+        res = is_robust(net, notion, r_, mid, method=method, time_limit=left)
         if res.holds is None:
             return Figure.bounds(lo, None if cert is None else hi, cert)
         if res.holds:
@@ -372,6 +378,7 @@ def max_s(
                 proven_top = True
         else:
             hi, cert = mid - 1, res.certificate
+        mid = (lo + hi + 1) // 2
     if proven_top:
         return Figure.exact(None)
     return Figure.exact(lo, cert)
