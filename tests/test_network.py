@@ -235,3 +235,33 @@ def test_color_attr_none_ignores_the_graphs_colors():
     assert as_network(g, color_attr=None).n_colors == 1
     colored = as_network(nx.path_graph(3), colors=[0, 1, 2])
     assert as_network(colored, color_attr=None).n_colors == 1
+
+
+def test_unknown_label_hints_at_the_text_label():
+    """Labels read from files are text: asking for node 1 where the graph has '1' says so."""
+    import networkx as nx
+    import pytest
+
+    import rescon
+    from rescon.errors import GraphInputError
+
+    g = nx.relabel_nodes(nx.complete_graph(5), str)
+    with pytest.raises(
+        GraphInputError, match=r"^adversaries: unknown node 1 \(the graph has '1'\)$"
+    ):
+        rescon.simulate(g, F=1, adversaries=[1])
+    with pytest.raises(GraphInputError, match=r"^unknown node 9$"):
+        rescon.as_network(g).index_of(9)
+
+
+def test_a_misspelt_color_attribute_is_noted():
+    """No node with the chosen color attribute: one color, and a note that says why."""
+    import networkx as nx
+
+    from rescon.network import as_network
+
+    g = nx.path_graph(3)
+    nx.set_node_attributes(g, {0: "a", 1: "b", 2: "a"}, "color")
+    net = as_network(g, color_attr="colour")
+    assert net.n_colors == 1 and "no node has the attribute 'colour'" in net.notes[0]
+    assert as_network(nx.path_graph(3)).notes == ()

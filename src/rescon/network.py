@@ -109,7 +109,10 @@ class Network:
         try:
             return self._index[label]
         except (KeyError, TypeError):
-            raise GraphInputError(f"unknown node {label!r}") from None
+            # labels read from files are text: 1 for '1' is the usual slip
+            alike = [lab for lab in self.labels if str(lab) == str(label)]
+            hint = f" (the graph has {alike[0]!r})" if len(alike) == 1 else ""
+            raise GraphInputError(f"unknown node {label!r}{hint}") from None
 
     def indices_of(self, labels: Iterable[Hashable]) -> np.ndarray:
         """Internal indices of several labels, in the order given."""
@@ -354,6 +357,9 @@ def as_network(
     col, color_labels = _encode_colors(values, labels)
 
     notes = []
+    if have == 0 and color_attr not in (None, "color") and colors is None:
+        # most likely a misspelt attribute: say so rather than answer for one color
+        notes.append(f"no node has the attribute {color_attr!r}: read as one color")
     in_sets: list[set[int]] = [set() for _ in range(n)]
     loops = 0
     parallel = 0

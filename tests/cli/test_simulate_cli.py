@@ -234,3 +234,27 @@ def test_random_attack_with_an_infinite_width_is_refused(capsys, graph_file):
     )
     assert code == 2
     assert "high - low must be finite" in err
+
+
+def test_worst_case_without_an_attack_says_plot_was_not_written(tmp_path, capsys):
+    """On a graph robust enough that no worst-case attack exists, --plot writes nothing,
+    and a note says so (exit 0: the answer is that no attack exists)."""
+    from rescon.experiments.paper_graphs import paper_graph_path
+
+    out = tmp_path / "wc.png"
+    argv = [
+        "simulate",
+        str(paper_graph_path("fig3a")),
+        "--algorithm",
+        "rcpc",
+        "--F",
+        "3",
+        "--adversaries",
+        "worst-case",
+        "--plot",
+        str(out),
+    ]
+    assert main(argv) == 0
+    cap = capsys.readouterr()
+    assert "no worst-case attack exists" in cap.out
+    assert "--plot wrote no file" in cap.err and not out.exists()

@@ -21,7 +21,7 @@ from rescon.cli._common import (
 
 EPILOG = """\
 examples:
-  rescon simulate g.graphml --algorithm rcpc --F 3 --adversaries 3,7,8 --steps 300
+  rescon simulate fig3a.graphml --algorithm rcpc --F 3 --adversaries 1,3,7 --steps 300
   rescon simulate g.graphml --F 2 --model local --adversaries 2,3 --attack extremes --json
   rescon simulate g.graphml --F 1 --adversaries a --attack split:high=5,low=-5
   rescon simulate g.graphml --F 3 --adversaries worst-case --plot run.png
@@ -203,6 +203,13 @@ def run(args) -> int:
                 print_json({"worst_case": None, "message": msg})
             else:
                 print(msg)
+            unwritten = [f for f, v in (("--plot", args.plot), ("--save", args.save)) if v]
+            if unwritten:
+                print(
+                    f"rescon simulate: note: nothing was simulated, so {' and '.join(unwritten)} "
+                    "wrote no file",
+                    file=sys.stderr,
+                )
             return 0
         adversaries = list(worst.adversaries)
         init: Any = worst.init

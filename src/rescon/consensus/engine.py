@@ -133,8 +133,8 @@ def resolve_init(net: Network, init: Any, dim: int | None, rng: np.random.Genera
     for lab, val in (init or {}).items():
         try:
             i = net.index_of(lab)
-        except GraphInputError:
-            raise GraphInputError(f"`init`: unknown node {lab!r}") from None
+        except GraphInputError as exc:
+            raise GraphInputError(f"`init`: {exc}") from None
         try:
             v = np.asarray(val, dtype=float).reshape(-1)
         except (TypeError, ValueError):
@@ -190,8 +190,8 @@ def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]
         for lab, row in weights.items():
             try:
                 i = net.index_of(lab)
-            except GraphInputError:
-                raise GraphInputError(f"weights: unknown node {lab!r}") from None
+            except GraphInputError as exc:
+                raise GraphInputError(f"weights: {exc}") from None
             if not isinstance(row, Mapping):
                 raise GraphInputError(
                     f"weights: row of node {lab!r} must be a mapping node -> weight, "
@@ -621,7 +621,9 @@ def simulate(
         weight is ``>= alpha = min W > 0``).
     byzantine : bool or None
         Byzantine adversaries (a value per receiver); ``None`` = malicious unless the attack
-        is Byzantine-only (``split``).
+        is Byzantine-only (``split``). The guarantees behind F_total and F_local (Theorem
+        1) are for malicious adversaries, which send one value to all; Byzantine ones can
+        defeat RCP-C on graphs those figures call safe.
     allow_any_adversaries : bool
         Skip the threat-model check (experiments outside the theorems).
     early_stop : bool

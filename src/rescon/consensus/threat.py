@@ -55,8 +55,8 @@ def adversary_indices(net: Network, adversaries: Iterable[Hashable] | None) -> n
     for lab in adversaries:
         try:
             idx.append(net.index_of(lab))
-        except GraphInputError:
-            raise GraphInputError(f"adversaries: unknown node {lab!r}") from None
+        except GraphInputError as exc:
+            raise GraphInputError(f"adversaries: {exc}") from None
     arr = np.array(idx, dtype=np.int64)
     uniq = np.unique(arr)
     if uniq.size != arr.size:

@@ -225,8 +225,8 @@ def worst_case_attack(
         for x in labels:
             try:
                 side.add(net.index_of(x))
-            except GraphInputError:
-                raise GraphInputError(f"certificate: unknown node {x!r}") from None
+            except GraphInputError as exc:
+                raise GraphInputError(f"certificate: {exc}") from None
     if not S1 or not S2 or S1 & S2:
         raise GraphInputError("certificate: S1 and S2 must be non-empty and disjoint")
     X = valid_nodes(net, S1, r, colored) + valid_nodes(net, S2, r, colored)

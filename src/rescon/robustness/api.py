@@ -237,20 +237,23 @@ def verify_certificate(
     G: Any,
     certificate: Certificate | Mapping | tuple,
     notion: Notion | str,
-    r: int = 1,
-    s: int = 1,
+    r: int | None = None,
+    s: int | None = None,
     *,
     color_attr: str = "color",
 ) -> bool:
     """True when the pair really violates ``notion`` at (r, s) on ``G``.
 
     Independent of every backend: it uses the plain
-    :func:`~rescon.robustness.notions.pair_violates` on the user's labels.
+    :func:`~rescon.robustness.notions.pair_violates` on the user's labels. ``r`` (and
+    ``s`` for the (r, s) notions) are required, as in :func:`is_robust`: a figure's
+    certificate breaks the level just above its upper bound, e.g. r = upper + 1 for
+    max r, (upper + 2, upper + 2) for F_total, r = 2 upper + 3 for F_local.
 
     Raises
     ------
     GraphInputError
-        Empty or overlapping sets, unknown nodes, bad r / s.
+        Empty or overlapping sets, unknown nodes, missing or bad r / s.
     """
     net = as_network(G, color_attr=color_attr)
     notion = parse_notion(notion)
