@@ -18,6 +18,14 @@ def check_int(name: str, value: Any, lo: int = 1) -> int:
     return int(value)
 
 
+def check_bool(name: str, value: Any) -> bool:
+    """``value`` if it is a bool (numpy's too); "yes", 1 or None are refused rather than
+    read by truthiness."""
+    if not isinstance(value, bool | np.bool_):
+        raise GraphInputError(f"`{name}` must be True or False, got {value!r}")
+    return bool(value)
+
+
 def as_number(value: Any, message: str) -> float:
     """``value`` as a float, or ``GraphInputError(message)``. Text is refused although
     ``float("5")`` would parse it: in a parameter or a weights table it is almost always a

@@ -225,3 +225,19 @@ def test_results_and_worst_case_init_are_read_only():
     with pytest.raises(TypeError):
         wc.init[4] = 0.5  # type: ignore[index]
     assert dict(wc.init)[4] == 0.0
+
+
+def test_f_local_on_a_time_varying_network_names_the_graph():
+    """An adversary set that breaks F-local in one graph of the sequence is refused, naming
+    that graph; a set that respects every graph runs."""
+    import networkx as nx
+
+    import rescon
+    from rescon.consensus import TimeVaryingNetwork
+    from rescon.errors import ThreatModelError
+
+    tv = TimeVaryingNetwork([nx.cycle_graph(6), nx.complete_graph(6)])
+    with pytest.raises(ThreatModelError, match=r"^graph 1 of the time-varying network: F-local"):
+        rescon.simulate(tv, F=1, model="local", adversaries=[0, 3])
+    ok = TimeVaryingNetwork([nx.cycle_graph(6), nx.cycle_graph(6)])
+    assert rescon.simulate(ok, F=1, model="local", adversaries=[0, 3], steps=5).steps == 5

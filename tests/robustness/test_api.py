@@ -293,3 +293,15 @@ def test_max_s_past_the_exact_engine_shares_one_time_limit(monkeypatch):
     assert asked[0][0] == 1
     limits = [t for _, t in asked]
     assert all(b < a for a, b in zip(limits, limits[1:], strict=False)) and limits[0] <= 50.0
+
+
+@pytest.mark.parametrize("fn", ["max_r", "max_s", "f_total", "f_local"])
+def test_colored_must_be_a_bool(fn):
+    """colored="yes" (or 1) is refused by name rather than read by truthiness."""
+    import networkx as nx
+
+    from rescon.robustness import api
+
+    args = (nx.complete_graph(4), 1) if fn == "max_s" else (nx.complete_graph(4),)
+    with pytest.raises(GraphInputError, match="`colored` must be True or False, got 'yes'"):
+        getattr(api, fn)(*args, colored="yes")

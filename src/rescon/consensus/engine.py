@@ -33,7 +33,7 @@ from rescon.consensus.threat import (
     parse_model,
 )
 from rescon.consensus.timevarying import TimeVaryingNetwork
-from rescon.errors import GraphInputError
+from rescon.errors import GraphInputError, ThreatModelError
 from rescon.network import Network, as_network
 
 __all__ = ["simulate"]
@@ -321,12 +321,18 @@ def _make_setup(G, algorithm, F, model, steps, tol, weights, early_stop, keep, c
 
 
 def _check_model(S: _Setup, adv: np.ndarray, allow_any: bool) -> None:
-    check_threat_model(S.net, adv, S.F, S.model, allow_any_adversaries=allow_any)
-    if S.tv is not None and S.model == "local":
-        for g in S.tv.graphs():
+    if S.tv is None or S.model != "local":
+        check_threat_model(S.net, adv, S.F, S.model, allow_any_adversaries=allow_any)
+        return
+    # F-local on a time-varying network is a rule about each round's graph, not the base
+    # (a callable's base only gives the nodes: its rounds are checked as they come)
+    for k, g in enumerate(S.tv.graphs()):
+        try:
             check_threat_model(
                 S.net, adv, S.F, S.model, allow_any_adversaries=allow_any, csr=(g.indptr, g.indices)
             )
+        except ThreatModelError as exc:
+            raise ThreatModelError(f"graph {k} of the time-varying network: {exc}") from None
 
 
 def _physical_memory() -> int | None:
@@ -459,14 +465,17 @@ def _execute(
             if S.tv is not None:
                 indptr, indices = S.tv.csr(t)
                 if S.tv.period is None and S.model == "local":
-                    check_threat_model(
-                        net,
-                        adv,
-                        S.F,
-                        S.model,
-                        allow_any_adversaries=allow_any,
-                        csr=(indptr, indices),
-                    )
+                    try:
+                        check_threat_model(
+                            net,
+                            adv,
+                            S.F,
+                            S.model,
+                            allow_any_adversaries=allow_any,
+                            csr=(indptr, indices),
+                        )
+                    except ThreatModelError as exc:
+                        raise ThreatModelError(f"the graph of step {t}: {exc}") from None
             else:
                 indptr, indices = net.indptr, net.indices
             send = x.copy()

@@ -31,6 +31,7 @@ from collections.abc import Callable, Hashable, Mapping
 from types import ModuleType
 from typing import Any
 
+from rescon._checks import check_bool
 from rescon.errors import GraphInputError
 from rescon.network import Network, as_network
 from rescon.robustness.notions import (
@@ -324,6 +325,7 @@ def max_r(
     3
     """
     net = as_network(G, color_attr=color_attr)
+    colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
     if ex is not None:
@@ -356,6 +358,7 @@ def max_s(
     True
     """
     net = as_network(G, color_attr=color_attr)
+    colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     notion = Notion.COLORED_RS if colored else Notion.CLASSIC_RS
     r_, _ = check_params(notion, r, 1)
@@ -403,6 +406,7 @@ def f_total(
     3
     """
     net = as_network(G, color_attr=color_attr)
+    colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
     if ex is not None:
@@ -432,6 +436,7 @@ def f_local(
     1
     """
     net = as_network(G, color_attr=color_attr)
+    colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
     if ex is not None:
