@@ -305,3 +305,12 @@ def test_colored_must_be_a_bool(fn):
     args = (nx.complete_graph(4), 1) if fn == "max_s" else (nx.complete_graph(4),)
     with pytest.raises(GraphInputError, match="`colored` must be True or False, got 'yes'"):
         getattr(api, fn)(*args, colored="yes")
+
+
+def test_certificates_list_text_labels_in_natural_order():
+    """Labels read from files are text: a certificate lists '2', '4', '10' (and 'n2' before
+    'n10'), not '10', '2', '4'."""
+    from rescon.robustness.results import Certificate
+
+    cert = Certificate.from_labels(["10", "4", "2"], ["n10", "n2"])
+    assert cert.S1 == ("2", "4", "10") and cert.S2 == ("n2", "n10")

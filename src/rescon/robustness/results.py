@@ -7,6 +7,7 @@ run never presents an unproven number as exact (``value`` is then ``None`` and
 
 from __future__ import annotations
 
+import re
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 from typing import Any
@@ -23,6 +24,13 @@ __all__ = [
 ]
 
 
+def _natural_key(text: str) -> tuple:
+    """ "n10" -> ("n", 10, ""): runs of digits compare as numbers (the parts alternate text
+    and number from the same start, so a comparison never meets a text and a number)."""
+    parts = re.split(r"(\d+)", text)
+    return tuple((int(p), p) if i % 2 else p for i, p in enumerate(parts))
+
+
 @dataclass(frozen=True)
 class Certificate:
     """A violating pair (S1, S2), in the user's node labels, sorted for stable output."""
@@ -37,10 +45,13 @@ class Certificate:
     @classmethod
     def from_labels(cls, S1, S2) -> Certificate:
         """Build with a deterministic order: grouped by label type (by its name), each group
-        in its own order where it has one (integer labels read 2, 10, 100, not 10, 100, 2),
-        else by ``str``."""
+        in its own order where it has one (integer labels read 2, 10, 100, not 10, 100, 2;
+        text labels with numbers in them too: "n2" before "n10", as files give them), else
+        by ``str``."""
 
         def natural(labels: list) -> list:
+            if all(isinstance(x, str) for x in labels):
+                return sorted(labels, key=_natural_key)
             try:
                 return sorted(labels)
             except TypeError:
