@@ -465,15 +465,13 @@ class _Cegar:
         # optimal for rounded costs is not optimal for the costs given
         optimal = status == cp.OPTIMAL and self.prob.cost_exact
         bound = None
-        if self.prob.cost is None:
-            pass
-        elif optimal:  # the optimum itself, summed as the reported cost is
+        if self.prob.cost is not None and optimal:
+            # the optimum itself, summed as the reported cost is
             bound = float(sum(self.prob.cost[int(c)] for c in cols))
-        elif self.prob.cost_exact:
+        elif self.prob.cost is not None and self.prob.cost_exact:
             # CP-SAT's bound is a double, perhaps rounded up past the integer it stands for
             b = self.solver.best_objective_bound
-            total = max(0, math.floor(b - math.ulp(b)))
-            bound = _cost_below(total, self.prob.cost_scale)
+            bound = _cost_below(max(0, math.floor(b - math.ulp(b))), self.prob.cost_scale)
         return ("optimal" if optimal else "feasible"), cols, bound
 
 

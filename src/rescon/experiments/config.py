@@ -475,8 +475,8 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
 
     n_tasks = (
         len(seeds)
-        * sum(len(g.n) * _product(len(v) for _, v in g.params) for g in graphs)
-        * _product(len(a) for a in (colors, strategies, Fs, attacks, algorithms))
+        * sum(len(g.n) * math.prod(len(v) for _, v in g.params) for g in graphs)
+        * math.prod(len(a) for a in (colors, strategies, Fs, attacks, algorithms))
     )
     if n_tasks > MAX_TASKS:
         raise GraphInputError(
@@ -499,13 +499,6 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
         design=des,
         source=source,
     )
-
-
-def _product(sizes) -> int:
-    out = 1
-    for k in sizes:
-        out *= k
-    return out
 
 
 def _no_repeated_graphs(doc: _Doc, graphs: tuple[GraphSpec, ...]) -> None:
