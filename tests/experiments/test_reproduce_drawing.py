@@ -123,3 +123,15 @@ def test_large_drawings_use_the_graph_positions_and_smaller_unlabelled_nodes():
     xy = ax.collections[-1].get_offsets()
     assert tuple(xy[0]) == pytest.approx(tuple(g.nodes[0]["pos"]))
     assert not ax.texts and ax.collections[-1].get_sizes()[0] < 420
+
+
+def test_trajectory_legend_lists_colors_in_label_order_then_adversaries():
+    """The legend reads the colors in label order and the adversaries last, whatever the
+    node order."""
+    import rescon
+
+    g = nx.complete_graph(6)
+    nx.set_node_attributes(g, {0: "a", 1: "c", 2: "b", 3: "b", 4: "c", 5: "a"}, "color")
+    ax = rescon.simulate(g, F=1, adversaries=[0], steps=5, seed=1).plot()
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts == ["color a", "color b", "color c", "adversary"]

@@ -113,5 +113,8 @@ def plot_trajectories(
             title += f"; coordinate {coordinate}"
     ax.set_title(title, fontsize="medium")
     if legend:
-        ax.legend(loc="best", fontsize="small")
+        # colors in label order, adversaries last (they are drawn in node order)
+        handles, names = ax.get_legend_handles_labels()
+        pairs = sorted(zip(handles, names, strict=True), key=lambda hn: hn[1] == "adversary")
+        ax.legend([h for h, _ in pairs], [n for _, n in pairs], loc="best", fontsize="small")
     return ax
