@@ -369,8 +369,10 @@ def max_s(
     # ((r, 1) is plain r-robustness, the cheapest check), and one deadline for the call
     deadline = None if time_limit is None else time.perf_counter() + time_limit
     lo, hi, cert = 0, net.n + 1, None  # holds(lo) known ((r, 0) is vacuous); hi: top
+    if not colored:
+        hi, cert = _classic_s_upper(net, r_, hi, time_limit)
     proven_top = False
-    mid = 1
+    mid = min(1, hi)
     while hi - lo > 0:
         left = None if deadline is None else deadline - time.perf_counter()
         if left is not None and left <= 0:
@@ -388,6 +390,23 @@ def max_s(
     if proven_top:
         return Figure.exact(None)
     return Figure.exact(lo, cert)
+
+
+def _classic_s_upper(net: Network, r: int, top: int, time_limit: float | None):
+    """``(upper bound, certificate)`` on classic max s at r from the heuristic's peeled
+    pairs (a quarter of the time limit at most), as the report starts its s search: each
+    pair breaks (r, s) from the size of its counting set on."""
+    from rescon.robustness import _ip_common as ipc
+    from rescon.robustness import heuristic
+
+    gd = ipc.GraphData.of(net)
+    share = None if time_limit is None else time.perf_counter() + ipc.HEURISTIC_SHARE * time_limit
+    pairs = heuristic.candidate_pairs(gd, budget=0.0, classic_only=True, deadline=share)
+    best = min(((ipc.first_failure_s(gd, q, r), i) for i, q in enumerate(pairs)), default=None)
+    if best is None or best[0] > top:
+        return top, None
+    s_fail, i = best
+    return s_fail - 1, ipc.verify_pair(gd, pairs[i], Notion.CLASSIC_RS, r, s_fail)
 
 
 def f_total(
