@@ -678,3 +678,23 @@ def test_a_classic_r_check_runs_the_pair_search_when_the_solver_does_not_decide(
     )
     assert (res.holds, res.proven, len(calls)) == (False, True, 1)  # only the quick proof ran
     assert api.verify_certificate(G, res.certificate, "classic_r", 2, 1)
+
+
+@pytest.mark.parametrize("method", ["cpsat", "milp", "heuristic"])
+@pytest.mark.parametrize("colored", [False, True])
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(G=colored_graphs(min_nodes=3, max_nodes=9), r=st.integers(1, 3))
+def test_max_s_backends_bound_the_exact_value(method, colored, G, r):
+    """max_s through each backend: a proven value is the exact engine's; bounds contain it
+    (unbounded counts as above every bound); the certificate breaks (r, upper + 1)."""
+    want = api.max_s(G, r, colored=colored, method="exact")
+    got = api.max_s(G, r, colored=colored, method=method, time_limit=20)
+    if got.proven:
+        assert got.value == want.value
+        return
+    true = float("inf") if want.value is None else want.value
+    assert got.lower <= true
+    if got.upper is not None:
+        assert true <= got.upper
+        notion = "colored_rs" if colored else "classic_rs"
+        assert api.verify_certificate(G, got.certificate, notion, r, got.upper + 1)
