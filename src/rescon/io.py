@@ -602,9 +602,11 @@ def output_format(path: str | os.PathLike, fmt: str | None = None) -> str:
 def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
     """Write ``payload`` to ``path`` through a temporary file and ``os.replace``, so that a
     crash never leaves a half-written file. Otherwise as a plain ``open(path, "wb")``
-    would: a symlink is written through (its target is replaced, the link stays), a
-    device or FIFO (``/dev/stdout``) is written in place, an existing file keeps its mode
-    and a new one gets the umask's. A directory at ``path`` is an error naming ``path``."""
+    would: a symlink is written through (its target is replaced, the link stays), our own
+    stdout or stderr (``/dev/stdout``, whether a pipe or a redirected file) is written
+    through its descriptor after what was printed, any other device, FIFO or path into
+    /dev or /proc is written in place, an existing file keeps its mode and a new one gets
+    the umask's. A directory at ``path`` is an error naming ``path``."""
     path = Path(path)
     try:
         st: os.stat_result | None = os.stat(path)  # follows links, /proc/self/fd/N too

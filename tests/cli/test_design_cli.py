@@ -374,31 +374,11 @@ def test_grow_refuses_flags_it_would_ignore(tmp_path, capsys, extra, needle):
 def test_grow_from_a_start_file_with_a_color_count(tmp_path, capsys):
     """grow --start FILE --colors K: K is the number of colors new nodes draw from, not a
     colors file; the start keeps its own colors."""
-    start = tmp_path / "start.graphml"
-    assert (
-        main(["grow", "--target", "rs=2,2", "--nodes", "10", "--seed", "1", "--out", str(start)])
-        == 0
-    )
-    out = tmp_path / "g.graphml"
-    assert (
-        main(
-            [
-                "grow",
-                "--target",
-                "rs=2,2",
-                "--nodes",
-                "14",
-                "--colors",
-                "3",
-                "--start",
-                str(start),
-                "--out",
-                str(out),
-                "--json",
-            ]
-        )
-        == 0
-    )
+    start, out = tmp_path / "start.graphml", tmp_path / "g.graphml"
+    grow = ["grow", "--target", "rs=2,2", "--seed", "1"]
+    assert main([*grow, "--nodes", "10", "--out", str(start)]) == 0
+    argv = [*grow, "--nodes", "14", "--colors", "3", "--start", str(start), "--out", str(out)]
+    assert main(argv) == 0
     capsys.readouterr()
     grown, seed = read_graph(out), read_graph(start)
     assert grown.n == 14

@@ -36,6 +36,13 @@ def _sweep(cfg, *extra):
     return main(["sweep", str(cfg), "--workers", "0", "--no-progress", *extra])
 
 
+def _plot_tables(capsys, db, *args):
+    """``rescon plot DB ARGS --json``, which must succeed: its tables and its stderr."""
+    assert main(["plot", str(db), *args, "--json"]) == 0
+    cap = capsys.readouterr()
+    return json.loads(cap.out)["tables"], cap.err
+
+
 def test_sweep_writes_the_default_db_next_to_the_config(cfg, capsys):
     """Without --db the results go to <config stem>.sqlite beside the config; --json
     prints the summary."""
@@ -215,24 +222,9 @@ def test_plot_counts_a_figure_once_per_colored_graph(cfg, capsys):
     assert _sweep(cfg) == 0
     db = str(cfg.with_suffix(".sqlite"))
     capsys.readouterr()
-    assert (
-        main(
-            [
-                "plot",
-                db,
-                "--x",
-                "k",
-                "--y",
-                "colored_F_total",
-                "agreement_rate",
-                "--by",
-                "colors",
-                "--json",
-            ]
-        )
-        == 0
+    tables, _ = _plot_tables(
+        capsys, db, "--x", "k", "--y", "colored_F_total", "agreement_rate", "--by", "colors"
     )
-    tables = json.loads(capsys.readouterr().out)["tables"]
     # 2 seeds per (colors, k); each colored graph ran W-MSR and RCP-C
     assert {r["count"] for r in tables["colored_F_total"]} == {2}
     assert {r["count"] for r in tables["agreement_rate"]} == {4}
@@ -325,67 +317,19 @@ def test_plot_filters_a_true_false_parameter_other_families_lack(tmp_path, capsy
     assert _sweep(path) == 0
     capsys.readouterr()
     db = str(path.with_suffix(".sqlite"))
-    assert (
-        main(
-            [
-                "plot",
-                db,
-                "--x",
-                "n",
-                "--y",
-                "agreement_rate",
-                "--filter",
-                "directed=true",
-                "--json",
-                "--out",
-                str(tmp_path / "p.png"),
-            ]
-        )
-        == 0
+    out = ["--out", str(tmp_path / "p.png")]
+    tables, _ = _plot_tables(
+        capsys, db, "--x", "n", "--y", "agreement_rate", "--filter", "directed=true", *out
     )
-    assert json.loads(capsys.readouterr().out)["tables"]["agreement_rate"][0]["count"] == 1
+    assert tables["agreement_rate"][0]["count"] == 1
     # x = a parameter of one family only: the other family's rows are left out, and said so
-    assert (
-        main(
-            [
-                "plot",
-                db,
-                "--x",
-                "directed",
-                "--y",
-                "agreement_rate",
-                "--json",
-                "--out",
-                str(tmp_path / "q.png"),
-            ]
-        )
-        == 0
-    )
-    cap = capsys.readouterr()
-    assert {r["count"] for r in json.loads(cap.out)["tables"]["agreement_rate"]} == {1}
-    assert "1 rows left out: no directed" in cap.err
+    tables, err = _plot_tables(capsys, db, "--x", "directed", "--y", "agreement_rate", *out)
+    assert {r["count"] for r in tables["agreement_rate"]} == {1}
+    assert "1 rows left out: no directed" in err
     # the same when that x is cut into bins
-    assert (
-        main(
-            [
-                "plot",
-                db,
-                "--x",
-                "k",
-                "--y",
-                "agreement_rate",
-                "--bins",
-                "2",
-                "--json",
-                "--out",
-                str(tmp_path / "r.png"),
-            ]
-        )
-        == 0
-    )
-    cap = capsys.readouterr()
-    assert sum(r["count"] for r in json.loads(cap.out)["tables"]["agreement_rate"]) == 1
-    assert "2 rows left out: no k" in cap.err
+    tables, err = _plot_tables(capsys, db, "--x", "k", "--y", "agreement_rate", "--bins", "2", *out)
+    assert sum(r["count"] for r in tables["agreement_rate"]) == 1
+    assert "2 rows left out: no k" in err
 
 
 @pytest.mark.parametrize("value", ["nan", "inf", "0"])

@@ -62,7 +62,8 @@ class ColoringResult:
     Attributes
     ----------
     coloring : mapping (read-only) or None
-        ``node label -> color label`` (None when infeasible or nothing was found).
+        ``node label -> color label`` (None when infeasible or nothing was found; with
+        ``feasible`` None it may be a candidate whose check did not finish).
     network : Network or None
         The graph with that coloring.
     figures : mapping (read-only)
@@ -995,27 +996,25 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
             prob.coloring_network(cols), colored=True, start=F, deadline=deadline
         )
         level_of_best = F
+    # the last CEGAR level already gave the cheapest coloring at best_F (levels are >= 0)
     cheapest_known = level_of_best is not None and level_of_best == best_F
-    if prob.cost is not None and method == "exact" and best_F == -1:
-        # every coloring is at F_total = -1: the cheapest one, with no pair to respect
-        status, cols, _ = _Cegar(prob, Notion.COLORED_RS, 1, 1).solve(
-            _engine.remaining(deadline), best
-        )
-        optimal = status == "optimal"
-        status = "feasible" if cols is not None else status
-        its += 1
-    elif prob.cost is not None and method == "exact" and not cheapest_known:
-        # the cheapest coloring at the best level, (F+1, F+1) with coloring; an unbounded
-        # F_total is (n+1, n+1): no node counts by degree there, so no larger pair differs
-        level = n + 1 if best_F is None else best_F + 1
-        status, cols, optimal, _, k_its, _ = _cegar(
-            prob, Notion.COLORED_RS, level, level, learned, deadline, hint=best
-        )
-        its += k_its
-    else:
-        status = None
-    if status is not None:
-        if status == "feasible":
+    if prob.cost is not None and method == "exact" and not cheapest_known:
+        if best_F == -1:
+            # every coloring is at F_total = -1: the cheapest one, with no pair to respect
+            status, cols, _ = _Cegar(prob, Notion.COLORED_RS, 1, 1).solve(
+                _engine.remaining(deadline), best
+            )
+            optimal = status == "optimal"
+            its += 1
+        else:
+            # the cheapest coloring at the best level, (F+1, F+1) with coloring; unbounded
+            # is (n+1, n+1): no node counts by degree there, so no larger pair differs
+            level = n + 1 if best_F is None else best_F + 1
+            status, cols, optimal, _, k_its, _ = _cegar(
+                prob, Notion.COLORED_RS, level, level, learned, deadline, hint=best
+            )
+            its += k_its
+        if cols is not None:
             best = cols
             proven = proven and optimal
         else:

@@ -319,6 +319,7 @@ def run_job(job: Mapping[str, Any]) -> list[dict[str, Any]]:
         graph_error = _error_text(exc)
     t_graph = time.perf_counter() - t0
 
+    # plan_jobs gives each job one colored graph; keyed anyway, so any grouping works
     colorings: dict[str, tuple] = {}
     rows = []
     for task in job["tasks"]:
