@@ -18,6 +18,7 @@ __all__ = [
     "brute_check",
     "brute_figures",
     "brute_max_s",
+    "brute_one_color_classic",
     "brute_violates",
     "brute_violates_labels",
 ]
@@ -119,6 +120,21 @@ def brute_check(bg: BruteGraph, notion: str, r: int = 1, s: int = 1):
                 return False, (bg.labels(S1), bg.labels(S2))
             S2 = (S2 - 1) & rest
     return True, None
+
+
+def brute_one_color_classic(bg: BruteGraph, r: int, s: int):
+    """A pair (label sets) violating classic (r, s)-robustness whose valid nodes share one
+    color (W-MSR blocked by adversaries of one color), or None; all 3^n assignments."""
+    full = (1 << bg.n) - 1
+    for S1 in range(1, full + 1):
+        rest = full ^ S1
+        S2 = rest
+        while S2:
+            X = bg.counting(S1, "classic_rs", r) | bg.counting(S2, "classic_rs", r)
+            if brute_violates(bg, S1, S2, "classic_rs", r, s) and bg.n_colors_of(X) <= 1:
+                return bg.labels(S1), bg.labels(S2)
+            S2 = (S2 - 1) & rest
+    return None
 
 
 def _scan(holds, start: int, stop: int):

@@ -281,7 +281,36 @@ def test_time_varying_local_model_checked_on_every_graph():
         simulate(TimeVaryingNetwork([A, B]), F=1, model="local", adversaries=[0, 4], steps=2)
 
 
+def test_time_varying_later_graphs_colors_are_ignored():
+    """Colors come from the base graph: a later graph's (even partial) color attribute is
+    not read, as the module documents."""
+    G0 = nx.complete_graph(4)
+    nx.set_node_attributes(G0, {i: "rb"[i % 2] for i in range(4)}, "color")
+    G1 = nx.cycle_graph(4)
+    G1.nodes[0]["color"] = "zzz"
+    tv = TimeVaryingNetwork([G0, G1])
+    assert tv.base.coloring() == {0: "r", 1: "b", 2: "r", 3: "b"}
+    res = simulate(tv, F=1, adversaries=[1], steps=5, seed=0)
+    assert res.trajectories.shape == (6, 4)
+
+
 # ---------------------------------------------------------------- batch
+def test_run_trials_local_model_on_a_time_varying_network_meets_every_graph():
+    """run_trials under F-local on a periodic time-varying network draws adversary sets that
+    meet the rule in every graph of the sequence (a path and K4: one adversary), and refuses
+    a callable network, whose rounds it cannot know."""
+    tv = TimeVaryingNetwork([nx.path_graph(4), nx.complete_graph(4)])
+    for seed in range(4):
+        rows = run_trials(tv, F=1, model="local", n_trials=3, steps=10, seed=seed, as_frame=False)
+        assert all(r["n_adversaries"] == 1 for r in rows)
+    fun = TimeVaryingNetwork(lambda t: nx.complete_graph(4), base=nx.complete_graph(4))
+    with pytest.raises(ThreatModelError, match="callable"):
+        run_trials(fun, F=1, model="local", n_trials=1, steps=2, seed=0)
+    assert (
+        run_trials(fun, F=1, n_trials=1, steps=2, seed=0, as_frame=False)[0]["n_adversaries"] == 1
+    )
+
+
 def test_run_trials_table_seeds_and_threat_model():
     """One row per trial, adversaries of one color within the model, reproducible from the
     seed and independent of the executor."""

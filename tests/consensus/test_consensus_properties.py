@@ -197,6 +197,46 @@ def test_worst_case_from_brute_force_pairs_blocks_both_algorithms():
     assert found >= 10
 
 
+def test_wmsr_worst_case_uses_one_color_whenever_a_one_color_pair_exists():
+    """W-MSR's worst case picks adversaries of one color whenever some classic (F+1, F+1)
+    violating pair has one-color valid nodes (brute force), whatever the node order; the
+    attack then blocks W-MSR inside the paper's threat model."""
+    rng = np.random.default_rng(5)
+    seen = 0
+    for trial in range(60):
+        G = nx.gnp_random_graph(7, 0.6, seed=100 + trial)
+        nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
+        F = 1 + trial % 2
+        net = as_network(G)
+        brute = brute_one_color_pair(net, F)
+        wc = worst_case_attack(G, F, algorithm="wmsr")
+        if wc is None:
+            assert brute_violating_pair(net, F, False) is None
+            continue
+        assert wc.one_color == (brute is not None)
+        if wc.one_color:
+            seen += 1
+            res = wc.simulate(G, steps=200, allow_any_adversaries=False)
+            assert not res.agreement and res.safety_held
+    assert seen >= 10
+
+
+def brute_one_color_pair(net, F):
+    """A pair violating classic (F+1, F+1) whose valid nodes share one color, by brute force."""
+    r = F + 1
+    for assign in itertools.product((0, 1, 2), repeat=net.n):
+        S1 = {i for i in range(net.n) if assign[i] == 1}
+        S2 = {i for i in range(net.n) if assign[i] == 2}
+        if not S1 or not S2:
+            continue
+        X1, X2 = valid_nodes(net, S1, r, False), valid_nodes(net, S2, r, False)
+        if len(X1) == len(S1) or len(X2) == len(S2) or len(X1) + len(X2) >= r:
+            continue
+        if len({int(net.colors[v]) for v in X1 + X2}) <= 1:
+            return S1, S2
+    return None
+
+
 def test_rcpc_tolerates_what_wmsr_cannot_on_a_colored_graph():
     """Step 3 of RCP-C (Sec. 4): of R̄, only the color group holding the maximum is dropped,
     so RCP-C keeps a value of another color that W-MSR drops."""

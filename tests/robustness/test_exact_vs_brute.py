@@ -13,6 +13,7 @@ from brute3n import (
     brute_check,
     brute_figures,
     brute_max_s,
+    brute_one_color_classic,
     brute_violates_labels,
 )
 from graph_strategies import colored_graphs
@@ -130,6 +131,27 @@ def test_max_s_matches_brute_force(data):
         assert brute_violates_labels(
             bg, fig.certificate.S1, fig.certificate.S2, notion, r, want + 1
         )
+
+
+@settings(max_examples=400, **SETTINGS)
+@given(data=st.data())
+def test_one_color_classic_pair_matches_brute_force(data):
+    """one_color_classic_pair finds a pair violating classic (r, s) with valid nodes of one
+    color exactly when the 3^n enumeration does (W-MSR under one-color adversaries)."""
+    G = data.draw(colored_graphs(max_nodes=8))
+    n = G.number_of_nodes()
+    r = data.draw(st.integers(1, n + 1))
+    s = data.draw(st.integers(1, n + 2))
+    bg = BruteGraph(G)
+    want = brute_one_color_classic(bg, r, s)
+    net = as_network(G)
+    pair = exact.one_color_classic_pair(net, r, s)
+    assert (pair is None) == (want is None)
+    if pair is not None:
+        S1, S2 = net.label_list(pair[0]), net.label_list(pair[1])
+        assert brute_violates_labels(bg, S1, S2, "classic_rs", r, s)
+        X = bg.counting(bg.mask(S1), "classic_rs", r) | bg.counting(bg.mask(S2), "classic_rs", r)
+        assert bg.n_colors_of(X) <= 1
 
 
 @settings(max_examples=200, **SETTINGS)

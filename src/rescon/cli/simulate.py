@@ -38,7 +38,8 @@ attacks (NAME[:key=value,...]):
   nonfinite:value=nan|inf|-inf|mixed
 
 --json prints {"agreement", "agreement_step", "final_spread", "safety_held", "normal_min",
-"normal_max", ...}; --save writes one CSV row per step (step 0 = initial) and one column per
+"normal_max", ...}, or, with --adversaries worst-case on a graph robust enough that no
+worst-case attack exists, {"worst_case": null, "message"} (nothing is simulated); --save writes one CSV row per step (step 0 = initial) and one column per
 node (adversaries: the value sent; empty for Byzantine ones)."""
 
 
@@ -193,9 +194,11 @@ def run(args) -> int:
             return 3
         if worst is None:
             notion = "with coloring " if args.algorithm == "rcpc" else ""
+            # W-MSR's theorem covers adversaries of any colors, RCP-C's those of one color
+            which = "of one color " if args.algorithm == "rcpc" else ""
             msg = (
                 f"the graph is ({args.F + 1},{args.F + 1})-robust {notion}(proven): no "
-                f"attack of at most F={args.F} malicious nodes of one color can prevent "
+                f"attack of at most F={args.F} malicious nodes {which}can prevent "
                 f"{args.algorithm.upper()} from reaching consensus; no worst-case attack "
                 f"exists"
             )

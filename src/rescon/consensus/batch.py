@@ -10,7 +10,7 @@ chunks of trials over workers.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Hashable, Sequence
 from typing import Any
 
 import numpy as np
@@ -53,13 +53,16 @@ def draw_adversaries(
     *,
     color: int | None = None,
     n_adversaries: int | None = None,
+    rounds: Sequence[Network] | None = None,
 ) -> np.ndarray:
     """A random adversary set of one color class that meets the threat model.
 
     F-total: ``min(n_adversaries or F, class size)`` distinct nodes of the class. F-local: the
     class's nodes in random order, each added when every normal node keeps at most ``F``
     adversarial in-neighbours, until ``n_adversaries`` are taken (default: as many as fit).
-    ``color`` is a color id; ``None`` picks a class uniformly at random.
+    ``color`` is a color id; ``None`` picks a class uniformly at random. ``rounds``: the
+    graphs F-local must hold on (default ``[net]``; the periodic sequence of a time-varying
+    network).
     """
     if color is None:
         color = int(rng.integers(net.n_colors))
@@ -69,19 +72,23 @@ def draw_adversaries(
         k = min(F if n_adversaries is None else n_adversaries, members.size, net.n - 1)
         return np.sort(order[:k]).astype(np.int64)
     limit = members.size if n_adversaries is None else n_adversaries
-    out_ptr, out_idx = net.out_csr()
+    graphs = [net] if not rounds else list(rounds)
+    outs_of = [g.out_csr() for g in graphs]
     is_adv = np.zeros(net.n, dtype=bool)
-    counts = local_counts(net.indptr, net.indices, is_adv)
+    counts = [local_counts(g.indptr, g.indices, is_adv) for g in graphs]
     chosen: list[int] = []
     for u in order.tolist():
         if len(chosen) >= limit or len(chosen) >= net.n - 1:
             break
-        outs = out_idx[out_ptr[u] : out_ptr[u + 1]]
-        receivers = outs[~is_adv[outs]]
-        if np.any(counts[receivers] + 1 > F):
+        receivers = []
+        for out_ptr, out_idx in outs_of:
+            outs = out_idx[out_ptr[u] : out_ptr[u + 1]]
+            receivers.append(outs[~is_adv[outs]])
+        if any(np.any(cnt[rec] + 1 > F) for cnt, rec in zip(counts, receivers, strict=True)):
             continue
         # u itself becomes an adversary, so its own count stops mattering
-        counts[receivers] += 1
+        for cnt, rec in zip(counts, receivers, strict=True):
+            cnt[rec] += 1
         is_adv[u] = True
         chosen.append(u)
     return np.sort(np.array(chosen, dtype=np.int64))
@@ -115,9 +122,13 @@ def _check_init_range(low: Any, high: Any) -> tuple[float, float]:
 
 def _trial_rows(S, trials, attack, byz, color, n_adv, init_low, init_high, allow_any):
     rows = []
+    # F-local on a periodic time-varying network must hold in every round's graph
+    rounds = S.tv.graphs() if S.tv is not None and S.model == "local" else None
     for k, child in trials:
         rng_adv, rng_init, rng_attack = (np.random.default_rng(s) for s in child.spawn(3))
-        adv = draw_adversaries(S.net, S.F, S.model, rng_adv, color=color, n_adversaries=n_adv)
+        adv = draw_adversaries(
+            S.net, S.F, S.model, rng_adv, color=color, n_adversaries=n_adv, rounds=rounds
+        )
         _check_model(S, adv, allow_any)
         x0 = rng_init.uniform(init_low, init_high, size=(S.net.n, 1))
         res = _execute(S, adv, x0, attack, byz, rng_attack, allow_any)
@@ -169,6 +180,8 @@ def run_trials(
     Parameters
     ----------
     G : graph, Network or TimeVaryingNetwork
+        With ``model="local"`` a time-varying network must be a periodic sequence: each
+        draw meets the F-local rule in every graph of it.
     algorithm, F, model, attack, steps, tol, weights, byzantine
         As in :func:`rescon.consensus.simulate`.
     n_trials : int
@@ -214,6 +227,12 @@ def run_trials(
             f"`executor` must be a concurrent.futures.Executor (with .submit), got {executor!r}"
         )
     S = _make_setup(G, algorithm, F, model, steps, tol, weights, early_stop, False, color_attr)
+    if S.tv is not None and S.model == "local" and S.tv.period is None:
+        raise ThreatModelError(
+            "run_trials: F-local adversaries cannot be drawn for a time-varying network given "
+            "as a callable (its rounds are unknown in advance); pass a periodic sequence of "
+            "graphs, or use model='total'"
+        )
     att = parse_attack(attack)
     byz = _resolve_byzantine(att, byzantine)
     color = None

@@ -637,6 +637,9 @@ def simulate(
         Skip the threat-model check (experiments outside the theorems).
     early_stop : bool
         Stop at the first step whose spread is ``<= tol``; trajectories are then truncated.
+        Inside the threat model the normal nodes' range never widens, so this changes no
+        verdict. With ``allow_any_adversaries=True`` it can widen again: an early-stopped
+        run then reports agreement and safety as of the step where it stopped.
     dim : int, optional
         State dimension ``d >= 1`` when ``init`` does not fix it (vector states are filtered
         coordinate-wise).

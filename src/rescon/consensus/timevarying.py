@@ -78,7 +78,8 @@ class TimeVaryingNetwork:
         return None if self._fn is not None else len(self._seq)
 
     def _conform(self, g: Any, where: int) -> Network:
-        net = g if isinstance(g, Network) else as_network(g)
+        # colors come from base: a later graph's color attribute is not read at all
+        net = g if isinstance(g, Network) else as_network(g, color_attr=None)
         if tuple(net.labels) != tuple(self.base.labels):
             if set(net.labels) != set(self.base.labels):
                 raise GraphInputError(

@@ -14,7 +14,12 @@ From a pair ``(S1, S2)`` violating ``(F+1, F+1)``-robustness with coloring (SPEC
 
 For W-MSR the same holds with a pair violating classic ``(F+1, F+1)``-robustness (valid =
 ``d >= F+1``); there the adversaries may span several colors (W-MSR's theorem allows any
-adversaries), which :attr:`WorstCase.one_color` reports.
+adversaries), which :attr:`WorstCase.one_color` reports. A pair whose adversaries share one
+color is preferred, since that attack also fits the paper's threat model: when the engine's
+classic pair needs several colors, one with one color is searched for, exactly up to
+:data:`~rescon.robustness.api.AUTO_EXACT_MAX_NODES` nodes; on larger graphs through a pair
+violating ``(F+1, F+1)``-robustness *with coloring* (its classic valid nodes are among its
+valid nodes, hence of one color), which may miss some.
 
 With ``a = 0`` and ``b = 1`` the blocking is exact in floating point too: every value stays
 in ``[0, 1]`` and sums of non-negative numbers never drop below 0.
@@ -136,6 +141,29 @@ def valid_nodes(net: Network, S: set[int], r: int, colored: bool) -> list[int]:
     return out
 
 
+def _one_color_wmsr_pair(
+    net: Network, r: int, method: str, time_limit: float | None
+) -> tuple[set[int], set[int]] | None:
+    """A pair blocking W-MSR with adversaries of one color (classic (r, r) violated, valid
+    nodes of one color), or None if none was found (proven none up to the exact size)."""
+    from rescon.robustness.api import AUTO_EXACT_MAX_NODES, is_robust
+
+    if net.n <= AUTO_EXACT_MAX_NODES:
+        from rescon.robustness.exact import one_color_classic_pair
+
+        pair = one_color_classic_pair(net, r, r)
+        return None if pair is None else (set(pair[0].tolist()), set(pair[1].tolist()))
+    try:
+        res = is_robust(net, "colored_rs", r, r, method=method, time_limit=time_limit)
+    except SolverError:
+        return None
+    if res.certificate is None:
+        return None
+    return {net.index_of(x) for x in res.certificate.S1}, {
+        net.index_of(x) for x in res.certificate.S2
+    }
+
+
 def worst_case_attack(
     G: Any,
     F: int,
@@ -231,6 +259,13 @@ def worst_case_attack(
         raise GraphInputError("certificate: S1 and S2 must be non-empty and disjoint")
     X = valid_nodes(net, S1, r, colored) + valid_nodes(net, S2, r, colored)
     one_color = len({int(net.colors[v]) for v in X}) <= 1
+    if certificate is None and not one_color:
+        alt = _one_color_wmsr_pair(net, r, method, time_limit)
+        if alt is not None:
+            S1, S2 = alt
+            S1l, S2l = net.label_list(sorted(S1)), net.label_list(sorted(S2))
+            X = valid_nodes(net, S1, r, colored) + valid_nodes(net, S2, r, colored)
+            one_color = len({int(net.colors[v]) for v in X}) <= 1
     # the pair violates iff neither side is all valid and (|X| <= F, one color for colored)
     if (
         len(X) > F

@@ -69,6 +69,7 @@ __all__ = [
     "exact_figures",
     "f_total_figure",
     "max_s_value",
+    "one_color_classic_pair",
     "r_figure",
     "report",
     "s_figure",
@@ -144,7 +145,7 @@ class _Engine:
         self._buf: np.ndarray | None = None
         self.progress = progress
         self.passes = 0
-        self._sum_cache: dict[tuple[int, bool], tuple[int, tuple[int, int] | None]] = {}
+        self._sum_cache: dict[tuple[int, bool, bool], tuple[int, tuple[int, int] | None]] = {}
 
     # ------------------------------------------------------------------ memory
     def _group(self, nch: int) -> int:
@@ -267,10 +268,14 @@ class _Engine:
         return results
 
     def sums(
-        self, r: int, colored: bool, stop_below: int = 0
+        self, r: int, colored: bool, stop_below: int = 0, *, one_color: bool = False
     ) -> tuple[int, tuple[int, int] | None]:
-        """(max s at r -- the min over pairs of g1 + g2 --, witness masks or None)."""
-        key = (r, colored)
+        """(max s at r -- the min over pairs of g1 + g2 --, witness masks or None).
+
+        ``one_color`` (classic only): count only pairs whose valid nodes share one color,
+        i.e. W-MSR's blocking pairs under adversaries of one color."""
+        one_color = one_color and not colored and self.C > 1
+        key = (r, colored, one_color)
         if key in self._sum_cache:
             return self._sum_cache[key]
         from rescon.robustness import _kernels as K
@@ -279,6 +284,10 @@ class _Engine:
         if colored and self.C > 1:
             colors, ncol, kthr = self.colors, self.C, 2
             ptr, pm = self.pair_ptr, self.pair_mask
+        elif one_color:
+            # classic validity (no k >= 2 clause) with the per-color channels of coloring
+            colors, ncol, kthr = self.colors, self.C, n + 1
+            ptr, pm = self.no_ptr, self.no_mask
         else:
             # one color: the k >= 2 clause never fires and X is always monochromatic
             colors, ncol, kthr = self.zero_colors, 1, n + 1
@@ -309,7 +318,7 @@ class _Engine:
 
     def has_sums(self, r: int, colored: bool) -> bool:
         """Whether :meth:`sums` at (r, colored) is already known (costs nothing)."""
-        return (r, colored) in self._sum_cache
+        return (r, colored, False) in self._sum_cache
 
     def _witness(self, a, ch, c, best, arg) -> tuple[int, tuple[int, int] | None]:
         from rescon.robustness import _kernels as K
@@ -432,6 +441,25 @@ def check(
         method="exact",
         seconds=time.perf_counter() - t0,
     )
+
+
+def one_color_classic_pair(net: Network, r: int, s: int) -> Pair | None:
+    """A pair violating classic ``(r, s)``-robustness whose valid nodes share one color.
+
+    These are the pairs that let at most ``s - 1`` adversaries *of one color* block W-MSR
+    (the worst case of :func:`rescon.consensus.worst_case_attack` under the paper's threat
+    model); ``None`` proves that no such pair exists. Same cost as a colored (r, s) pass.
+    """
+    r, s = check_params(Notion.CLASSIC_RS, r, s)
+    eng = _Engine(net)
+    if net.n == 1:
+        return None
+    v, masks = eng.sums(r, False, stop_below=min(s, net.n + 1), one_color=True)
+    if v >= s or masks is None:
+        return None
+    if not eng.confirmed(masks, Notion.CLASSIC_RS, r, s):
+        raise SolverError("internal error: exact engine pair does not violate classic_rs")
+    return eng.pair(masks)
 
 
 # ---------------------------------------------------------------------- figures
