@@ -15,8 +15,10 @@ algorithm)`` (:class:`rescon.experiments.config.Task`) and becomes one database 
    ``attack: worst_case`` uses :func:`rescon.consensus.worst_case_attack` (the certificate
    attack of Theorem 1a, built from the notion the algorithm relies on: colored for RCP-C,
    classic for W-MSR); when the graph is robust enough that no such attack exists — or, for
-   W-MSR, when it would need adversaries of several colors, which the paper's model forbids
-   unless ``simulation.allow_any_adversaries`` is true — ``F`` nodes of one color class send
+   W-MSR, when every blocking pair found needs adversaries of several colors (one of one
+   color is preferred; see :func:`~rescon.consensus.worst_case_attack`), which the paper's
+   model forbids unless ``simulation.allow_any_adversaries`` is true — ``F`` nodes of one
+   color class send
    ``extremes``. The search for the certificate gets ``robustness.time_limit``; when it
    leaves the question undecided, ``extremes`` is sent too. ``attack_used`` records which:
    ``certificate``, ``certificate-multicolor``, ``extremes`` or ``extremes-undecided``.
