@@ -715,3 +715,101 @@ def test_atomic_write_to_a_symlink_loop_is_an_error(tmp_path):
     with pytest.raises(OSError, match="symbolic links") as info:
         atomic_write(a, b"x")
     assert info.value.filename == str(a) and a.is_symlink()
+
+
+@pytest.mark.parametrize(
+    "content, name",
+    [
+        ('<?xml version="1.0"?>\n<graphml></graphml>\n', "GraphML"),
+        ('{"nodes": [], "edges": []}\n', "JSON"),
+        ("graph [\n  node [ id 0 ]\n]\n", "GML"),
+        ('Creator "x"\ngraph [\n  node [ id 0 ]\n]\n', "GML"),
+    ],
+)
+def test_edge_list_extension_holding_another_format_is_refused(tmp_path, content, name):
+    """A GraphML, JSON or GML document saved as .txt/.edges is refused with the format it
+    looks like, instead of being read as an edge list of its tokens."""
+    for ext in (".txt", ".edges", ".csv"):
+        p = tmp_path / f"g{ext}"
+        p.write_text(content)
+        with pytest.raises(GraphInputError, match=f"looks like {name}"):
+            read_graph(p)
+
+
+def test_csv_color_override_uses_the_graphs_own_color_values(tmp_path):
+    """A CSV cell is text: overriding one node of a graph whose colors are integers with
+    "1" gives the graph's color 1, not a third color "1"."""
+    G = nx.Graph([("a", "b"), ("b", "c"), ("a", "c")])
+    nx.set_node_attributes(G, {"a": 1, "b": 1, "c": 2}, "color")
+    path = tmp_path / "typed.graphml"
+    nx.write_graphml(G, path)
+    csv_path = tmp_path / "c1.csv"
+    csv_path.write_text("a,2\n")
+    net = read_graph(path, colors=csv_path)
+    assert net.n_colors == 2 and net.coloring() == {"a": 2, "b": 1, "c": 2}
+    csv_path.write_text("a,7\n")
+    assert read_graph(path, colors=csv_path).coloring() == {"a": "7", "b": 1, "c": 2}
+
+
+@pytest.mark.parametrize(
+    "name, content, needle",
+    [
+        (
+            "d.json",
+            '{"directed": "false", "nodes": [{"id": "a"}, {"id": "b"}], '
+            '"edges": [{"source": "a", "target": "b"}]}',
+            "'directed' must be true or false",
+        ),
+        ("d.gml", 'graph [\n  directed "0"\n  node [ id 0 label "a" ]\n]\n', "must be 0 or 1"),
+        (
+            "d.graphml",
+            '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+            '<graph edgedefault="Directed"><node id="a"/></graph></graphml>',
+            "edgedefault must be",
+        ),
+        (
+            "b.json",
+            '{"nodes": [{"id": 1}, {"id": true}], "edges": [{"source": 1, "target": true}]}',
+            "would be one node",
+        ),
+        (
+            "c.json",
+            '{"nodes": [{"id": "a", "color": 1}, {"id": "a", "color": 2}, {"id": "b"}], '
+            '"edges": []}',
+            "declared twice with different attributes",
+        ),
+        (
+            "c.graphml",
+            '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+            '<key id="d0" for="node" attr.name="color" attr.type="string"/>'
+            '<graph edgedefault="undirected"><node id="a"><data key="d0">r</data></node>'
+            '<node id="a"><data key="d0">g</data></node><node id="b"/></graph></graphml>',
+            "declared twice with different attributes",
+        ),
+        (
+            "n.graphml",
+            '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+            '<graph edgedefault="undirected"><node id="a"/><node/></graph></graphml>',
+            "has no 'id'",
+        ),
+    ],
+)
+def test_ambiguous_or_conflicting_declarations_are_refused(tmp_path, name, content, needle):
+    """A direction flag that is not a boolean (networkx reads "false" as true), ids that
+    are one node in Python (1 and true), a node declared twice with different colors, and
+    a GraphML node without an id are one-line errors, not silent merges."""
+    p = tmp_path / name
+    p.write_text(content)
+    with pytest.raises(GraphInputError, match=needle):
+        read_graph(p)
+
+
+def test_a_node_declared_twice_alike_is_merged_with_a_note(tmp_path):
+    """Two identical declarations of one node are harmless: merged, with a note."""
+    p = tmp_path / "ok.json"
+    p.write_text(
+        '{"nodes": [{"id": "a"}, {"id": "a"}, {"id": "b"}], '
+        '"edges": [{"source": "a", "target": "b"}]}'
+    )
+    net = read_graph(p)
+    assert net.n == 2 and any("declared more than once" in n for n in net.notes)

@@ -50,7 +50,30 @@ def require(module: str, extra: str):
 
     try:
         return importlib.import_module(module)
-    except ImportError as exc:  # pragma: no cover - depends on the environment
+    except ImportError as exc:
+        reraise_interrupt(exc)
+        missing = isinstance(exc, ModuleNotFoundError) and (
+            exc.name is not None and (module == exc.name or module.startswith(exc.name + "."))
+        )
+        if missing:
+            raise MissingDependencyError(
+                f"optional dependency {module!r} is missing: pip install 'rescon[{extra}]'"
+            ) from exc
+        # installed but broken (a dependency of it missing, a bad build): say what failed
         raise MissingDependencyError(
-            f"optional dependency {module!r} is missing: pip install 'rescon[{extra}]'"
+            f"optional dependency {module!r} could not be imported ({exc}); reinstall it: "
+            f"pip install --force-reinstall 'rescon[{extra}]'"
         ) from exc
+
+
+def reraise_interrupt(exc: ImportError) -> None:
+    """Raise ``KeyboardInterrupt`` if ``exc`` is a Ctrl-C during the import: extension
+    modules turn an exception in their initialisation into an ImportError, which would
+    otherwise read as a missing dependency."""
+    seen = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt) or "KeyboardInterrupt" in str(e):
+            raise KeyboardInterrupt from None
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__

@@ -195,13 +195,47 @@ def _read_graphml(data: bytes, path: Path):
     if not graphs:
         raise GraphInputError(f"{path}: no <graph> element in the GraphML file")
     first = root.find(f"{{{reader.NS_GRAPHML}}}graph")
-    ids = (
-        [] if first is None else [nd.get("id") for nd in first.iter(f"{{{reader.NS_GRAPHML}}}node")]
-    )
-    notes = _declaration_notes(graphs[0], ids)
+    if first is not None and first.get("edgedefault") not in (None, "directed", "undirected"):
+        # networkx reads any other value (even "Directed") as undirected
+        raise GraphInputError(
+            f"{path}: edgedefault must be 'directed' or 'undirected', "
+            f"got {first.get('edgedefault')!r}"
+        )
+    elems = [] if first is None else list(first.iter(f"{{{reader.NS_GRAPHML}}}node"))
+    decls = []
+    for k, nd in enumerate(elems):
+        if nd.get("id") is None:
+            raise GraphInputError(f"{path}: node #{k} of the GraphML file has no 'id'")
+        attrs = {
+            d.get("key"): (d.text or "") for d in nd.findall(f"{{{reader.NS_GRAPHML}}}data")
+        }
+        decls.append((nd.get("id"), attrs))
+    _refuse_conflicts(decls, path)
+    notes = _declaration_notes(graphs[0], [i for i, _ in decls])
     if len(graphs) > 1:
         notes.append("read the first of several graphs in the file")
     return graphs[0], notes
+
+
+def _refuse_conflicts(decls: list[tuple[Any, dict]], path: Path) -> None:
+    """Refuse two declarations of one node that disagree (say, on its color), and ids that
+    differ in the file but are one node in Python (``1``, ``1.0`` and ``true``): merging
+    them would keep one side's data silently."""
+    first: dict[Any, tuple[Any, dict]] = {}
+    for i, data in decls:
+        if i not in first:
+            first[i] = (i, data)
+            continue
+        j, before = first[i]
+        if type(j) is not type(i) or repr(j) != repr(i):
+            raise GraphInputError(
+                f"{path}: the node ids {j!r} and {i!r} would be one node; use distinct labels"
+            )
+        if before != data:
+            raise GraphInputError(
+                f"{path}: node {i!r} is declared twice with different attributes "
+                f"({before} and {data})"
+            )
 
 
 def _declaration_notes(g, ids: list) -> list[str]:
@@ -228,6 +262,10 @@ def _read_gml(text: str, path: Path):
     import networkx as nx
 
     notes: list[str] = []
+    flag = re.search(r"^\s*directed\s+(\S+)", text, re.M)
+    if flag and flag.group(1) not in ("0", "1"):
+        # networkx takes any value it can read as true ("0" in quotes included)
+        raise GraphInputError(f"{path}: GML 'directed' must be 0 or 1, got {flag.group(1)}")
 
     def parse(src: str, label: str):
         return nx.parse_gml(src.splitlines(), label=label)
@@ -275,6 +313,9 @@ def _read_json(text: str, path: Path):
             f"{path}: not networkx node-link JSON (expected an object with a 'nodes' list)"
         )
     data = dict(data)
+    if "directed" in data and not isinstance(data["directed"], bool):
+        # networkx would take any truthy value ("false", "no") as directed
+        raise GraphInputError(f"{path}: 'directed' must be true or false, got {data['directed']!r}")
     for i, nd in enumerate(data["nodes"] if isinstance(data["nodes"], list) else [None]):
         if not isinstance(nd, dict) or "id" not in nd:
             # networkx would number such nodes silently; labels must come from the file
@@ -282,6 +323,10 @@ def _read_json(text: str, path: Path):
         if isinstance(nd["id"], float) and math.isnan(nd["id"]):
             # NaN != NaN: every mention of it would be a different node
             raise GraphInputError(f"{path}: node #{i} has the id {nd['id']}, not a usable label")
+    _refuse_conflicts(
+        [(_hashable(nd["id"]), {k: v for k, v in nd.items() if k != "id"}) for nd in data["nodes"]],
+        path,
+    )
     edges_key = "links" if "links" in data and "edges" not in data else "edges"
     data.setdefault(edges_key, [])
     try:
@@ -302,9 +347,29 @@ def _read_json(text: str, path: Path):
     return g, _declaration_notes(g, ids)
 
 
+_OTHER_FORMATS = (
+    (re.compile(r"<"), "GraphML/XML", "graphml"),
+    (re.compile(r"[{\[]"), "JSON", "json"),
+    (re.compile(r"(?:graph|Creator\b[^\n]*\n\s*graph)\s*\["), "GML", "gml"),
+)
+
+
+def _refuse_other_format(text: str, path: Path) -> None:
+    """An edge list never starts like an XML, JSON or GML document: such a file under an
+    edge-list extension would otherwise be read as an edge list of its tokens."""
+    head = text.lstrip("\ufeff \t\r\n")
+    for pattern, name, fmt in _OTHER_FORMATS:
+        if pattern.match(head):
+            raise GraphInputError(
+                f"{path}: the file looks like {name}, not an edge list; rename it with the "
+                f"right extension or pass --format {fmt} (fmt={fmt!r})"
+            )
+
+
 def _read_edgelist(text: str, path: Path, *, directed: bool | None, csv_style: bool):
     import networkx as nx
 
+    _refuse_other_format(text, path)
     notes: list[str] = []
     nodes: list[str] = []
     edges: list[tuple[str, str]] = []
@@ -441,9 +506,14 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
 class LabelMatcher:
     """Find node labels from text keys (colors files, CLI node lists): the key itself when
     it is a label, else the one label that prints as the key; a key that several labels
-    print as (the int 1 and the string "1") is an error, never a silent pick."""
+    print as (the int 1 and the string "1") is an error, never a silent pick.
 
-    def __init__(self, labels: Iterable[Hashable]):
+    ``text=True`` (keys typed on a command line or read from a file, which cannot say
+    which of those labels they mean): such a key is an error even when it is itself a
+    label."""
+
+    def __init__(self, labels: Iterable[Hashable], *, text: bool = False):
+        self.text = text
         self.labels = set(labels)
         self.by_str: dict[str, Any] = {}
         self.clash: set[str] = set()
@@ -454,12 +524,12 @@ class LabelMatcher:
             self.by_str[s] = lab
 
     def find(self, key: Any, source: str) -> Any:
+        s = str(key)
         try:
-            if key in self.labels:
+            if key in self.labels and not (self.text and s in self.clash):
                 return key
         except TypeError:
             pass
-        s = str(key)
         if s in self.clash:
             raise GraphInputError(
                 f"{source}: node {key!r} is ambiguous (several node labels print as {s!r})"
@@ -469,9 +539,24 @@ class LabelMatcher:
         raise GraphInputError(f"{source}: unknown node {key!r}")
 
 
+def _align_color_types(g, mapping: dict, color_attr: str) -> dict:
+    """A colors file's text ``"1"`` is the graph's own color ``1`` when the graph already
+    uses it: a CSV cell is always text, and without this a partial override would turn one
+    color into two."""
+    own: dict[str, Any] = {}
+    for _, data in g.nodes(data=True):
+        c = data.get(color_attr)
+        if c is not None and not isinstance(c, str):
+            own.setdefault(str(c), c)
+    if not own:
+        return mapping
+    return {v: own.get(c, c) if isinstance(c, str) else c for v, c in mapping.items()}
+
+
 def _match_colors(graph, colors: Mapping, source: str) -> dict:
     """Map colors keys to node labels (see :class:`LabelMatcher`)."""
-    match = LabelMatcher(graph.nodes)
+    # a file's keys are text; a mapping's keys are the caller's own objects
+    match = LabelMatcher(graph.nodes, text=source != "colors")
     return {match.find(key, source): color for key, color in colors.items()}
 
 
@@ -565,6 +650,8 @@ def read_graph(
             raw = read_colors(colors, nodes=g.nodes)
             csource = f"colors file {str(colors)!r}"
         mapping = _match_colors(g, raw, csource)
+        if not isinstance(colors, Mapping) and color_attr is not None:
+            mapping = _align_color_types(g, mapping, color_attr)
         source = f"{p} (colors from {csource})" if csource != "colors" else source
     try:
         net = as_network(g, color_attr=color_attr, colors=mapping)

@@ -383,3 +383,32 @@ def test_grow_from_a_start_file_with_a_color_count(tmp_path, capsys):
     grown, seed = read_graph(out), read_graph(start)
     assert grown.n == 14
     assert {v: grown.coloring()[v] for v in seed.labels} == seed.coloring()
+
+
+def test_design_past_the_exact_engine_says_f_total_was_not_computed(tmp_path, capsys):
+    """Past the exact engine's size design does not compute colored F_total: the text says
+    "not computed" (never "unbounded") and the JSON marks the null as unproven."""
+    path = tmp_path / "c.graphml"
+    nx.write_graphml(nx.circulant_graph(32, [1, 2]), path)
+    args = ["design", str(path), "--colors", "2", "--target", "F_total=0", "--time-limit", "30"]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "colored F_total: not computed" in out and "unbounded" not in out
+    assert main([*args, "--json"]) == 0
+    figs = _json(capsys)["figures"]
+    assert figs["colored.F_total"] is None and figs["colored.F_total_proven"] is False
+
+
+def test_grow_refuses_a_node_count_no_run_could_reach(tmp_path, capsys):
+    """--nodes beyond the construction's limit is refused at once (it used to run until
+    killed); the API names its parameter."""
+    from rescon.design import grow_rs_colored
+    from rescon.design.constructions import MAX_GROWTH_NODES
+    from rescon.errors import GraphInputError
+
+    out = tmp_path / "g.graphml"
+    argv = ["grow", "--target", "rs=2,2", "--nodes", str(10**20), "--out", str(out)]
+    assert main(argv) == 2
+    assert "--nodes must be between 1 and" in capsys.readouterr().err and not out.exists()
+    with pytest.raises(GraphInputError, match="n_nodes"):
+        grow_rs_colored(2, 2, MAX_GROWTH_NODES + 1)

@@ -80,3 +80,31 @@ def test_python_dash_m_help():
         [sys.executable, "-m", "rescon", "--help"], capture_output=True, text=True, check=False
     )
     assert proc.returncode == 0 and "robustness" in proc.stdout
+
+
+def test_an_output_that_is_an_input_or_another_output_is_refused(tmp_path, capsys):
+    """--save/--plot/--out naming the input graph (also through a symlink) or each other are
+    refused before any work, and the input survives."""
+    import networkx as nx
+
+    g = tmp_path / "in.graphml"
+    nx.write_graphml(nx.complete_graph(5), g)
+    before = g.read_bytes()
+    link = tmp_path / "link.graphml"
+    link.symlink_to(g)
+    runs = [
+        (["simulate", str(g), "--F", "1", "--adversaries", "1", "--save", str(g)], "input FILE"),
+        (["simulate", str(link), "--F", "1", "--adversaries", "1", "--save", str(g)], "input"),
+        (
+            ["simulate", str(g), "--F", "1", "--adversaries", "1"]
+            + ["--save", str(tmp_path / "x.png"), "--plot", str(tmp_path / "x.png")],
+            "output --save",
+        ),
+        (["design", str(g), "--colors", "2", "--target", "F_total=1", "--out", str(g)], "FILE"),
+        (["augment", str(g), "--target", "r=2", "--out", str(link)], "FILE"),
+    ]
+    for argv, needle in runs:
+        assert cli_main.main(argv) == 2
+        err = capsys.readouterr().err
+        assert "same file" in err and needle in err and len(err.strip().splitlines()) == 1
+    assert g.read_bytes() == before

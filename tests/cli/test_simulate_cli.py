@@ -127,7 +127,8 @@ def test_worst_case_blocks_and_robust_graph_says_none_exists(capsys, graph_file,
     [
         (["--adversaries", "zz"], "unknown node 'zz'"),
         (["--adversaries", "n0,n2"], "one color"),
-        (["--F", "-1"], "--F must be >= 0"),
+        (["--F", "-1"], "--F must be between 0"),
+        (["--F", "99999999999999999999"], "--F must be between 0"),
         (["--steps", "0"], "--steps must be >= 1"),
         (["--steps", "10000000000000"], "GiB for the run's per-round arrays"),
         (["--attack", "nope"], "unknown attack 'nope'"),
@@ -258,3 +259,33 @@ def test_worst_case_without_an_attack_says_plot_was_not_written(tmp_path, capsys
     cap = capsys.readouterr()
     assert "no worst-case attack exists" in cap.out
     assert "--plot wrote no file" in cap.err and not out.exists()
+
+
+def test_text_node_names_that_several_labels_print_as_are_refused(tmp_path, capsys):
+    """With nodes 1 and "1", '--adversaries 1' and an --init key "1" cannot say which one is
+    meant: an error, never a silent pick."""
+    p = tmp_path / "amb.json"
+    p.write_text(
+        '{"nodes": [{"id": 1}, {"id": "1"}, {"id": "x"}], "edges": [{"source": 1, '
+        '"target": "1"}, {"source": "1", "target": "x"}, {"source": 1, "target": "x"}]}'
+    )
+    code, _, err = run_cli(capsys, p, "--F", 1, "--adversaries", "1", "--steps", 3)
+    assert code == 2 and "ambiguous" in err
+    init = tmp_path / "init.json"
+    init.write_text('{"1": 5}')
+    code, _, err = run_cli(capsys, p, "--F", 1, "--adversaries", "x", "--init", init)
+    assert code == 2 and "ambiguous" in err
+
+
+def test_worst_case_refuses_attack_flags_and_init_overflow_is_one_line(
+    capsys, graph_file, tmp_path
+):
+    """--attack/--byzantine would be ignored by the worst case (its adversaries hold): an
+    error; an --init value too large for a float is a one-line error naming the node."""
+    for extra in (["--attack", "extremes"], ["--byzantine"]):
+        code, _, err = run_cli(capsys, graph_file, "--F", 1, "--adversaries", "worst-case", *extra)
+        assert code == 2 and "cannot be combined with --adversaries worst-case" in err
+    init = tmp_path / "init.json"
+    init.write_text('{"n2": 1' + "0" * 400 + "}")
+    code, _, err = run_cli(capsys, graph_file, "--F", 1, "--adversaries", "n0", "--init", init)
+    assert code == 2 and "too large for a float" in err and "'n2'" in err

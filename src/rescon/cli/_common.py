@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from typing import Any
 
@@ -73,6 +74,35 @@ def check_time_limit_flag(value: float | None) -> None:
         from rescon.errors import GraphInputError
 
         raise GraphInputError(f"--time-limit must be > 0 seconds, got {value:g}")
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        # one of them does not exist yet: compare where they would be
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def check_distinct_paths(inputs: dict[str, Any], outputs: dict[str, Any]) -> None:
+    """Refuse an output path that is one of the run's inputs or another of its outputs.
+
+    ``inputs`` / ``outputs`` map a flag (``"FILE"``, ``"--save"``, ...) to a path or None.
+    Without this ``--save FILE`` replaced the input graph and ``--plot x --save x`` kept only
+    the plot, both silently."""
+    from rescon.errors import GraphInputError
+
+    seen = [(flag, str(p)) for flag, p in inputs.items() if p]
+    for flag, p in outputs.items():
+        if not p or str(p) in ("-", "/dev/stdout", "/dev/stderr"):
+            continue
+        for other, q in seen:
+            if _same_file(str(p), q):
+                kind = "output" if other in outputs else "input"
+                raise GraphInputError(
+                    f"{flag} {str(p)!r} is the same file as the {kind} {other}; choose another path"
+                )
+        seen.append((flag, str(p)))
 
 
 def check_graph_out(path: str | None, *, colored: bool) -> None:

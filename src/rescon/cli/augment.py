@@ -11,6 +11,7 @@ import argparse
 
 from rescon.cli._common import (
     add_graph_input_args,
+    check_distinct_paths,
     check_graph_out,
     check_time_limit_flag,
     load_graph,
@@ -74,6 +75,7 @@ def run(args) -> int:
         net = load_graph(args, colors=False)
         dropped.append(f"the file's colors are not kept ({exc})")
     # before the search; the augmented graph keeps the input's colors
+    check_distinct_paths({"FILE": args.file, "--colors": args.colors}, {"--out": args.out})
     check_graph_out(args.out, colored=net.n_colors > 1)
     res = min_edge_augmentation(net, args.target, method=args.method, time_limit=args.time_limit)
     out = write_result_graph(res, args)

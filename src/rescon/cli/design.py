@@ -12,6 +12,7 @@ import argparse
 
 from rescon.cli._common import (
     add_format_args,
+    check_distinct_paths,
     check_graph_out,
     check_time_limit_flag,
     load_graph,
@@ -37,7 +38,8 @@ note: here --colors is the NUMBER of colors k; the input graph's own colors are 
 (use --fixed FILE to keep some nodes' colors, a JSON object node -> color or a CSV).
 
 JSON: "coloring" is a list of [node, color] pairs (labels as in the file); "figures" holds
-"colored.F_total" (null = unbounded), "target_met", "colors_used", "largest_class" (and
+"colored.F_total" (null = unbounded when "colored.F_total_proven" is true, else not
+computed: past the exact engine's size), "target_met", "colors_used", "largest_class" (and
 "cost"); "bound" is the proven upper bound on F_total for max:F_total.
 
 exit codes: 0 found (written to --out), 1 proven infeasible or undecided (an unverified
@@ -133,13 +135,14 @@ def run(args) -> int:
     if args.k < 1:
         raise GraphInputError(f"--colors must be >= 1, got {args.k}")
     check_time_limit_flag(args.time_limit)
+    check_distinct_paths({"FILE": args.file, "--fixed": args.fixed}, {"--out": args.out})
     check_graph_out(args.out, colored=args.k > 1)
     # the file's own colors play no part (partial ones included): --fixed keeps colors
     net = load_graph(args, colors=False)
     fixed = None
     if args.fixed:
         source = f"--fixed file {args.fixed!r}"
-        match = LabelMatcher(net.labels)
+        match = LabelMatcher(net.labels, text=True)
         raw = read_colors(args.fixed, nodes=net.labels)
         fixed = {match.find(v, source): c for v, c in raw.items()}
     res = design_coloring(
@@ -165,13 +168,17 @@ def run(args) -> int:
             print(f"undecided: {res.reason}")
         else:
             F = res.figures.get("colored.F_total")
+            if F is None:
+                # null means unbounded only when proven; otherwise it was not computed
+                proven_F = res.figures.get("colored.F_total_proven", False)
+                F = "unbounded" if proven_F else "not computed"
             head = "coloring found" if res.feasible else f"undecided: {res.reason}; candidate"
             print(
                 f"{head} ({res.method}, {res.iterations} engine calls, "
                 f"{res.seconds:.2f} s); proven optimal: {res.proven_optimal}"
             )
             print(
-                f"  colored F_total: {'unbounded' if F is None else F}"
+                f"  colored F_total: {F}"
                 f"   colors used: {res.figures.get('colors_used')}"
                 f"   largest class: {res.figures.get('largest_class')}"
             )

@@ -8,7 +8,13 @@ from __future__ import annotations
 
 import argparse
 
-from rescon.cli._common import add_format_args, check_graph_out, load_graph, print_json
+from rescon.cli._common import (
+    add_format_args,
+    check_distinct_paths,
+    check_graph_out,
+    load_graph,
+    print_json,
+)
 
 EPILOG = """\
 targets and rules:
@@ -92,7 +98,14 @@ def run(args) -> int:
         raise GraphInputError(f"{which} grows by its own rule; it takes no --rule")
     rule = args.rule or "mixed"
     n_colors = args.colors
+    from rescon.design.constructions import MAX_GROWTH_NODES
+
+    if not 1 <= args.nodes <= MAX_GROWTH_NODES:
+        raise GraphInputError(
+            f"--nodes must be between 1 and {MAX_GROWTH_NODES:,}, got {args.nodes}"
+        )
     # before the growth: a one-color growth (classic, or --colors 1) may go to an edge list
+    check_distinct_paths({"--start": args.start}, {"--out": args.out})
     check_graph_out(args.out, colored=not args.classic and args.colors != 1)
     if not args.start and (args.fmt or args.directed):
         raise GraphInputError("--format and --directed describe the --start file; give --start")

@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rescon.cli._common import print_json
+from rescon.cli._common import check_distinct_paths, print_json
 
 EPILOG = """\
 examples:
@@ -91,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
 
     out = Path(args.out) if args.out else _default_out(Path(args.db), args.x, args.y)
     check_figure_path(out, "--out")
+    check_distinct_paths({"DB": args.db}, {"--out": str(out)})
     df = views.load_results(args.db)
     if df.empty:
         raise GraphInputError(f"{args.db}: no finished task without error to plot")

@@ -14,6 +14,7 @@ from typing import Any
 
 from rescon.cli._common import (
     add_graph_input_args,
+    check_distinct_paths,
     check_time_limit_flag,
     load_graph,
     print_json,
@@ -81,7 +82,7 @@ def register(subparsers) -> None:
     )
     p.add_argument(
         "--attack",
-        default="constant:value=1000",
+        default=None,
         metavar="NAME[:k=v,...]",
         help="attack strategy (default: constant:value=1000)",
     )
@@ -140,7 +141,13 @@ def _read_init(path: str, match) -> dict:
     for key, val in data.items():
         if isinstance(val, bool) or not isinstance(val, int | float):
             raise GraphInputError(f"--init {path}: value for node {key!r} is not a number")
-        out[match.find(key, f"--init {path}")] = float(val)
+        try:
+            value = float(val)
+        except OverflowError:
+            raise GraphInputError(
+                f"--init {path}: value for node {key!r} is too large for a float"
+            ) from None
+        out[match.find(key, f"--init {path}")] = value
     return out
 
 
@@ -150,10 +157,11 @@ def _fmt(v: float) -> str:
 
 def run(args) -> int:
     """Read the graph, simulate, print the verdict; save CSV / plot on request."""
+    from rescon.consensus.threat import MAX_F
     from rescon.errors import GraphInputError
 
-    if args.F < 0:
-        raise GraphInputError(f"--F must be >= 0, got {args.F}")
+    if not 0 <= args.F <= MAX_F:
+        raise GraphInputError(f"--F must be between 0 and {MAX_F}, got {args.F}")
     check_time_limit_flag(args.time_limit)
     if args.steps < 1:
         raise GraphInputError(f"--steps must be >= 1, got {args.steps}")
@@ -161,6 +169,10 @@ def run(args) -> int:
     from rescon.plotting import check_figure_path
 
     # before the run, so that a bad path costs nothing and writes nothing
+    check_distinct_paths(
+        {"FILE": args.file, "--colors": args.colors, "--init": args.init},
+        {"--save": args.save, "--plot": args.plot},
+    )
     if args.save:
         check_output_path(args.save, "--save")
     if args.plot:
@@ -168,7 +180,7 @@ def run(args) -> int:
     net = load_graph(args)
     from rescon.io import LabelMatcher
 
-    match = LabelMatcher(net.labels)
+    match = LabelMatcher(net.labels, text=True)
 
     from rescon.consensus.engine import simulate
 
@@ -176,6 +188,10 @@ def run(args) -> int:
     if args.adversaries.strip().lower() == "worst-case":
         if args.init:
             raise GraphInputError("--init cannot be combined with --adversaries worst-case")
+        if args.attack is not None or args.byzantine:
+            # the worst case is its own attack (adversaries hold their initial values)
+            flag = "--attack" if args.attack is not None else "--byzantine"
+            raise GraphInputError(f"{flag} cannot be combined with --adversaries worst-case")
         if args.model != "total":
             raise GraphInputError(
                 "--adversaries worst-case builds an F-total attack; use --model total"
@@ -222,7 +238,7 @@ def run(args) -> int:
         tokens = [t.strip() for t in args.adversaries.split(",") if t.strip()]
         adversaries = [match.find(t, "--adversaries") for t in tokens]
         init = _read_init(args.init, match) if args.init else None
-        attack = args.attack
+        attack = args.attack if args.attack is not None else "constant:value=1000"
         allow = args.allow_any_adversaries
 
     result = simulate(

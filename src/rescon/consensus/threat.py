@@ -33,6 +33,10 @@ def parse_model(model: str) -> str:
     return key
 
 
+#: Largest F accepted (far beyond any network's size).
+MAX_F = 2**31 - 1
+
+
 def check_F(F) -> int:
     """``F`` as a non-negative int or ``GraphInputError`` naming it.
 
@@ -42,6 +46,9 @@ def check_F(F) -> int:
         raise GraphInputError(f"`F` must be a non-negative integer, got {F!r}")
     if F < 0:
         raise GraphInputError(f"`F` must be >= 0, got {F}")
+    if F > MAX_F:
+        # the kernels count in 64-bit integers; no network has this many nodes anyway
+        raise GraphInputError(f"`F` must be at most {MAX_F}, got {F}")
     return int(F)
 
 

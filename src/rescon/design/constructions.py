@@ -96,11 +96,18 @@ class Construction:
 
 
 # ---------------------------------------------------------------------------- helpers
-def _check_int(name: str, value: Any, lo: int) -> int:
+#: Largest graph the growth constructions build (networkx holds about 1 KiB per node and
+#: edge: far past this a run would only end when memory does).
+MAX_GROWTH_NODES = 10_000_000
+
+
+def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise GraphInputError(f"`{name}` must be an integer, got {value!r}")
     if value < lo:
         raise GraphInputError(f"`{name}` must be >= {lo}, got {value}")
+    if hi is not None and value > hi:
+        raise GraphInputError(f"`{name}` must be at most {hi:,}, got {value}")
     return int(value)
 
 
@@ -232,7 +239,7 @@ def _grow(
     seed: Any,
     start: Any,
 ) -> Construction:
-    n_nodes = _check_int("n_nodes", n_nodes, 1)
+    n_nodes = _check_int("n_nodes", n_nodes, 1, MAX_GROWTH_NODES)
     n_colors = _check_int("n_colors", n_colors, 1)
     if rule not in (*rules, "mixed"):
         raise GraphInputError(f"unknown rule {rule!r}; valid rules: {', '.join((*rules, 'mixed'))}")
@@ -396,7 +403,7 @@ def mono_robust_growth(
     5 (after Theorem 5); the proof is Theorem 2's case analysis with "three distinct colors
     outside" as the counting rule, which never looks at the new node's own color.
     """
-    n_nodes = _check_int("n_nodes", n_nodes, 5)
+    n_nodes = _check_int("n_nodes", n_nodes, 5, MAX_GROWTH_NODES)
     n_attach = _check_int("n_attach", n_attach, 3)
     n_colors = _check_int("n_colors", n_colors, 1)
     if n_colors < 5:

@@ -439,7 +439,9 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
 
     colors = axis("colors", lambda p, v: _int(doc, p, v, minimum=1))
     strategies = axis("strategies", lambda p, v: _choice(doc, p, v, STRATEGIES, "strategy"))
-    Fs = axis("F", lambda p, v: _int(doc, p, v, minimum=0))
+    from rescon.consensus.threat import MAX_F
+
+    Fs = axis("F", lambda p, v: _int(doc, p, v, minimum=0, maximum=MAX_F))
     attacks = axis("attacks", lambda p, v: _attack(doc, p, v))
     algorithms = axis("algorithms", lambda p, v: _choice(doc, p, v, ALGORITHMS, "algorithm"))
 

@@ -32,7 +32,7 @@ from types import ModuleType
 from typing import Any
 
 from rescon._checks import check_bool
-from rescon.errors import GraphInputError
+from rescon.errors import GraphInputError, reraise_interrupt
 from rescon.network import Network, as_network
 from rescon.robustness.notions import (
     Notion,
@@ -98,7 +98,8 @@ def resolve_method(method: str, net: Network) -> str:
         return "exact"
     try:
         importlib.import_module(METHODS["cpsat"])
-    except ImportError:
+    except ImportError as exc:
+        reraise_interrupt(exc)
         if net.n <= EXACT_MAX_NODES:
             return "exact"
         raise GraphInputError(
