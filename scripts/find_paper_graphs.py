@@ -382,11 +382,14 @@ and takes the first third C1 node (in label order) for which W-MSR is blocked.
 """
 
 
-def write_outputs(results: dict, notes: list[str], out: Path) -> None:
+def write_outputs(results: dict, notes: list[str], out: Path, *, partial: bool = False) -> None:
+    """Write the graphs and FOUND.md; a partial run (--only) writes its FOUND.md section to
+    FOUND-<names>.md, so the shipped FOUND.md keeps every figure's section."""
     out.mkdir(parents=True, exist_ok=True)
     for name, res in results.items():
         nx.write_graphml(res["graph"], out / f"{name}.graphml")
-    (out / "FOUND.md").write_text(HEADER + "\n".join(notes) + "\n", encoding="utf-8")
+    found = f"FOUND-{'-'.join(results)}.md" if partial else "FOUND.md"
+    (out / found).write_text(HEADER + "\n".join(notes) + "\n", encoding="utf-8")
 
 
 def main(argv=None) -> int:
@@ -435,7 +438,7 @@ def main(argv=None) -> int:
             notes.append("")
         print("\n".join(notes[printed:]), flush=True)
         printed = len(notes)
-    write_outputs(results, notes, args.out)
+    write_outputs(results, notes, args.out, partial=bool(args.only))
     return 0
 
 

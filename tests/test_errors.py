@@ -47,3 +47,29 @@ def test_ctrl_c_during_the_import_is_an_interrupt(monkeypatch):
     monkeypatch.setattr(importlib, "import_module", _raising(wrapped))
     with pytest.raises(KeyboardInterrupt):
         require("ortools.sat.python.cp_model", "solvers")
+
+
+@pytest.mark.parametrize(
+    "blocked, module, function, extra",
+    [
+        ("yaml", "rescon.experiments.config", "load_config", "sweep"),
+        ("pandas", "rescon.experiments.views", "load_results", "data"),
+        ("matplotlib", "rescon.plotting.graphs", "draw_network", "plot"),
+    ],
+)
+def test_sweep_plot_and_view_paths_name_the_extra(
+    monkeypatch, tmp_path, blocked, module, function, extra
+):
+    """Without PyYAML, pandas or matplotlib the sweep config, the results views and the
+    network drawings say which extra to install instead of a raw ModuleNotFoundError."""
+    import sys
+
+    import networkx as nx
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("name: x\n")
+    arg = nx.path_graph(3) if function == "draw_network" else cfg
+    fn = getattr(importlib.import_module(module), function)
+    monkeypatch.setitem(sys.modules, blocked, None)
+    with pytest.raises(MissingDependencyError, match=rf"rescon\[{extra}\]"):
+        fn(arg)

@@ -206,9 +206,7 @@ def _read_graphml(data: bytes, path: Path):
     for k, nd in enumerate(elems):
         if nd.get("id") is None:
             raise GraphInputError(f"{path}: node #{k} of the GraphML file has no 'id'")
-        attrs = {
-            d.get("key"): (d.text or "") for d in nd.findall(f"{{{reader.NS_GRAPHML}}}data")
-        }
+        attrs = {d.get("key"): (d.text or "") for d in nd.findall(f"{{{reader.NS_GRAPHML}}}data")}
         decls.append((nd.get("id"), attrs))
     _refuse_conflicts(decls, path)
     notes = _declaration_notes(graphs[0], [i for i, _ in decls])

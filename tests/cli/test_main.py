@@ -108,3 +108,35 @@ def test_an_output_that_is_an_input_or_another_output_is_refused(tmp_path, capsy
         err = capsys.readouterr().err
         assert "same file" in err and needle in err and len(err.strip().splitlines()) == 1
     assert g.read_bytes() == before
+
+
+def test_argparse_errors_are_one_line_naming_the_command(capsys):
+    """A missing required flag or an invalid choice is one stderr line naming the command,
+    exit 2, like rescon's own input errors."""
+    for argv, needle in (
+        (["simulate", "g.graphml"], "required: --F"),
+        (["robustness", "g.graphml", "--method", "foo"], "invalid choice: 'foo'"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            cli_main.main(argv)
+        err = capsys.readouterr().err
+        assert exc.value.code == 2 and len(err.strip().splitlines()) == 1
+        assert err.startswith(f"rescon {argv[0]}: error: ") and needle in err
+
+
+def test_method_help_states_the_auto_switch_points(capsys):
+    """The --method help of robustness, design and augment names the sizes at which
+    "auto" switches, and they are the code's constants."""
+    from rescon.design.augment import EXACT_AUGMENT_MAX_NODES
+    from rescon.design.coloring import EXACT_DESIGN_MAX_NODES
+    from rescon.robustness.api import AUTO_EXACT_MAX_NODES
+
+    for cmd, n in (
+        ("robustness", AUTO_EXACT_MAX_NODES),
+        ("design", EXACT_DESIGN_MAX_NODES),
+        ("augment", EXACT_AUGMENT_MAX_NODES),
+    ):
+        with pytest.raises(SystemExit):
+            cli_main.main([cmd, "--help"])
+        out = " ".join(capsys.readouterr().out.split())
+        assert f"auto = exact up to {n} nodes" in out or f"search up to {n} nodes" in out

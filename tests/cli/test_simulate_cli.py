@@ -117,9 +117,15 @@ def test_worst_case_blocks_and_robust_graph_says_none_exists(capsys, graph_file,
         "--json",
     )
     d = json.loads(out)
-    assert code == 0 and d["agreement"] is False and d["worst_case"]["S1"]
+    assert code == 0 and d["agreement"] is False and d["worst_case"]["S1"] and d["simulated"]
     code, out, _ = run_cli(capsys, graph_file, "--F", 1, "--adversaries", "worst-case")
     assert code == 0 and "no worst-case attack exists" in out
+    code, out, _ = run_cli(capsys, graph_file, "--F", 1, "--adversaries", "worst-case", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["simulated"] is False and d["worst_case"] is None
+    keys = ("agreement", "agreement_step", "final_spread", "safety_held", "normal_min")
+    assert all(k in d and d[k] is None for k in (*keys, "normal_max"))
+    assert "no worst-case attack exists" in d["message"]
 
 
 @pytest.mark.parametrize(
@@ -191,6 +197,10 @@ def test_worst_case_time_limit_is_passed_on_and_undecided_exits_3(capsys, graph_
     code, out, err = run_cli(capsys, *argv)
     assert (code, out, seen["time_limit"]) == (3, "", 7.5)
     assert err.startswith("rescon simulate: undecided: could not decide (2,2)-robustness")
+    code, out, _ = run_cli(capsys, *argv, "--json")
+    d = json.loads(out)
+    assert code == 3 and d["simulated"] is False and d["agreement"] is None
+    assert d["message"].startswith("undecided: could not decide")
     code, _, err = run_cli(capsys, graph_file, "--F", 1, "--time-limit", 0)
     refusal = "--time-limit must be > 0 seconds"
     assert code == 2 and refusal in err

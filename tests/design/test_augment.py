@@ -188,3 +188,12 @@ def test_augmented_network_keeps_the_callers_colors_and_edges_are_frozen():
     h = nx.path_graph(4)
     h.nodes[0]["color"] = "a"
     assert min_edge_augmentation(h, "r=2").k == res.k
+
+
+def test_augmented_network_keeps_colors_from_color_attr():
+    """min_edge_augmentation reads colors from ``color_attr`` (as every entry point does)
+    and the augmented network keeps them."""
+    G = nx.path_graph(4)
+    nx.set_node_attributes(G, {0: "a", 1: "b", 2: "a", 3: "c"}, "type")
+    res = min_edge_augmentation(G, "r=2", color_attr="type")
+    assert res.network.coloring() == {0: "a", 1: "b", 2: "a", 3: "c"}

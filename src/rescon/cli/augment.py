@@ -44,7 +44,12 @@ def register(subparsers) -> None:
         p, colors_help="colors file (JSON node -> color, or CSV): kept in the --out graph"
     )
     p.add_argument("--target", required=True, help="rs=R,S, r=R or F_total=F (classic)")
-    p.add_argument("--method", default="auto", choices=("auto", "exact", "heuristic"))
+    p.add_argument(
+        "--method",
+        default="auto",
+        choices=("auto", "exact", "heuristic"),
+        help="search (default: auto = exact up to 16 nodes, else greedy)",
+    )
     p.add_argument(
         "--time-limit",
         type=float,

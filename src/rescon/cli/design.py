@@ -111,7 +111,12 @@ def register(subparsers) -> None:
         metavar="LIST",
         help="cost per node of each color: 1,2,5 or a=1,b=2,c=5 (cheapest wins)",
     )
-    p.add_argument("--method", default="auto", choices=("auto", "exact", "heuristic"))
+    p.add_argument(
+        "--method",
+        default="auto",
+        choices=("auto", "exact", "heuristic"),
+        help="search (default: auto = exact CP-SAT search up to 24 nodes, else local search)",
+    )
     p.add_argument(
         "--time-limit", type=float, metavar="SEC", help="seconds for the search (inf: no limit)"
     )

@@ -27,9 +27,17 @@ COMMANDS = (
 )
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's own errors (a missing or malformed flag) as one line, like rescon's;
+    subcommand parsers are made of the same class (argparse's ``parser_class`` default)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full argument parser (each subcommand registers itself)."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="rescon",
         description="Resilient consensus in heterogeneous networks: robustness, simulation, design.",
     )

@@ -31,11 +31,13 @@ examples:
   rescon robustness g.graphml --check r --r 4                    4-robust with coloring?
   rescon robustness g.graphml --check mono                       mono-chromatic robust?
 
-exit codes: 0 report / check holds, 1 check does not hold, 3 undecided (time limit or
-Ctrl-C), 2 bad input, 130 aborted.  Ctrl-C stops a long solve and prints what is proven so
-far (as a time limit would); press it twice to abort.  In the JSON report null means
-unbounded (holds for every value); F_total and F_local are -1 where not even F = 0 holds,
-r is 0 for a graph that is not even 1-robust."""
+exit codes: 0 report printed (some figures may be bounds only) / check holds, 1 check does
+not hold, 3 check undecided (time limit or Ctrl-C), 2 bad input, 130 aborted.  Ctrl-C stops
+a long solve and prints what is proven so far (as a time limit would); press it twice to
+abort.  In the JSON report a plain figure is null when unbounded (its <name>_bounds has
+"unbounded": true) or not proven (then <name>_bounds holds the proven lower and upper);
+F_total and F_local are -1 where not even F = 0 holds, r is 0 for a graph that is not even
+1-robust; a check's "holds" is null when undecided."""
 
 
 def register(subparsers) -> None:
@@ -72,7 +74,7 @@ def register(subparsers) -> None:
         "--method",
         choices=METHODS,
         default="auto",
-        help="backend (default: auto = exact up to its size limit, else CP-SAT)",
+        help="backend (default: auto = exact up to 26 nodes, else CP-SAT)",
     )
     p.add_argument(
         "--time-limit",

@@ -1,7 +1,8 @@
 """``rescon simulate``: run W-MSR or RCP-C on a graph file with adversaries.
 
 Exit codes: 0 = the run finished (whatever its verdict; also when ``--adversaries
-worst-case`` finds the graph robust enough that no such attack exists), 2 = bad input.
+worst-case`` finds the graph robust enough that no such attack exists), 2 = bad input,
+3 = the search behind ``--adversaries worst-case`` undecided within ``--time-limit``.
 """
 
 from __future__ import annotations
@@ -39,8 +40,14 @@ attacks (NAME[:key=value,...]):
   nonfinite:value=nan|inf|-inf|mixed
 
 --json prints {"agreement", "agreement_step", "final_spread", "safety_held", "normal_min",
-"normal_max", ...}, or, with --adversaries worst-case on a graph robust enough that no
-worst-case attack exists, {"worst_case": null, "message"} (nothing is simulated); --save writes one CSV row per step (step 0 = initial) and one column per
+"normal_max", "simulated": true, ...}; with --adversaries worst-case on a graph robust
+enough that no worst-case attack exists (or an undecided search), nothing is simulated:
+those keys are null, "simulated" false, "worst_case" null and "message" says why.
+
+exit codes: 0 the run finished (whatever its verdict), 2 bad input, 3 the search behind
+--adversaries worst-case undecided within --time-limit, 130 aborted (Ctrl-C).
+
+--save writes one CSV row per step (step 0 = initial) and one column per
 node (adversaries: the value sent; empty for Byzantine ones)."""
 
 
@@ -151,6 +158,28 @@ def _read_init(path: str, match) -> dict:
     return out
 
 
+#: The keys --json always prints (issue #3); null when nothing was simulated.
+VERDICT_KEYS = (
+    "agreement",
+    "agreement_step",
+    "final_spread",
+    "safety_held",
+    "normal_min",
+    "normal_max",
+)
+
+
+def _not_simulated(message: str) -> dict:
+    """The --json object of a worst-case run that simulated nothing: the verdict keys are
+    null, so a script reading them finds them and can tell by ``simulated``."""
+    return {
+        **dict.fromkeys(VERDICT_KEYS),
+        "simulated": False,
+        "worst_case": None,
+        "message": message,
+    }
+
+
 def _fmt(v: float) -> str:
     return f"{v:.6g}" if math.isfinite(v) else str(v)
 
@@ -207,6 +236,8 @@ def run(args) -> int:
             if args.time_limit is None:
                 raise
             print(f"rescon simulate: undecided: {exc}", file=sys.stderr)
+            if args.json:
+                print_json(_not_simulated(f"undecided: {exc}"))
             return 3
         if worst is None:
             notion = "with coloring " if args.algorithm == "rcpc" else ""
@@ -219,7 +250,7 @@ def run(args) -> int:
                 f"exists"
             )
             if args.json:
-                print_json({"worst_case": None, "message": msg})
+                print_json(_not_simulated(msg))
             else:
                 print(msg)
             unwritten = [f for f, v in (("--plot", args.plot), ("--save", args.save)) if v]
@@ -267,7 +298,7 @@ def run(args) -> int:
         ax = result.plot()
         save_figure(ax.figure, args.plot, tight=True)
     if args.json:
-        out = result.to_dict()
+        out = {**result.to_dict(), "simulated": True}
         if worst is not None:
             out["worst_case"] = worst.to_dict()
         print_json(out)

@@ -268,7 +268,12 @@ def _greedy(net: Network, notion: Notion, r: int, s: int, deadline) -> tuple[lis
 
 
 def min_edge_augmentation(
-    G: Any, target: str | Target, *, method: str = "auto", time_limit: float | None = None
+    G: Any,
+    target: str | Target,
+    *,
+    method: str = "auto",
+    time_limit: float | None = None,
+    color_attr: str = "color",
 ) -> AugmentResult:
     """The fewest edges to add so that the graph meets a **classic** robustness target.
 
@@ -285,6 +290,8 @@ def min_edge_augmentation(
         (the paper's 8-node Fig. 3(a): about 2 s) but can take minutes on sparse ones past
         about 10 nodes, where many edges are missing (a 10-node path to 2-robust: about
         20 s); a ``time_limit`` bounds it.
+    color_attr : str
+        Node attribute holding the colors the augmented network keeps.
     time_limit : float, optional
         Seconds; an unfinished exact run falls back to the greedy answer, unproven. The
         heuristic defaults to 60 s (past the exact engine each of its checks is a solver
@@ -316,7 +323,7 @@ def min_edge_augmentation(
     time_limit = check_time_limit(time_limit)
     dropped: list[str] = []
     try:
-        user = as_network(G)
+        user = as_network(G, color_attr=color_attr)
     except GraphInputError as exc:
         user = None  # e.g. partial colors: they play no part in a classic target
         dropped.append(f"the input's colors are not kept ({exc})")

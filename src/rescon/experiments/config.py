@@ -61,7 +61,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from rescon.errors import GraphInputError
+from rescon.errors import GraphInputError, require
 
 __all__ = [
     "ALGORITHMS",
@@ -161,7 +161,7 @@ def _fmt_path(path: tuple) -> str:
 
 
 def _load_yaml(text: str, source: str) -> tuple[Any, _Doc]:
-    import yaml
+    yaml = require("yaml", "sweep")
 
     doc = _Doc(source)
     try:

@@ -21,7 +21,7 @@ Examples
 --------
 >>> from rescon.experiments.views import load_results, tolerance_vs_density
 >>> df = load_results("examples/diversity.sqlite")              # doctest: +SKIP
->>> tolerance_vs_density(df, x="avg_degree")                    # doctest: +SKIP
+>>> tolerance_vs_density(df, x="k")                             # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from rescon.errors import GraphInputError
+from rescon.errors import GraphInputError, require
 
 __all__ = [
     "agreement_vs_F",
@@ -103,7 +103,7 @@ def load_results(db: str | Path, *, errors: bool = False, unbounded: str = "cap"
         into their own columns (``avg_degree``, ``k``, ...; ``param_<name>`` if the name is
         taken), yes/no columns as pandas booleans.
     """
-    import pandas as pd
+    pd = require("pandas", "data")
 
     from rescon.experiments.db import connect_readonly
 
@@ -138,7 +138,7 @@ def load_results(db: str | Path, *, errors: bool = False, unbounded: str = "cap"
 def _typed(values: list):
     """A family parameter's column in a nullable dtype, so that rows of families without
     it (None) do not turn True/False or numbers into untyped objects."""
-    import pandas as pd
+    pd = require("pandas", "data")
 
     present = [v for v in values if v is not None]
     if present and all(isinstance(v, bool) for v in present):
@@ -157,7 +157,7 @@ def available_columns(df) -> list[str]:
 
 
 def _is_bool(series) -> bool:
-    import pandas as pd
+    pd = require("pandas", "data")
 
     return pd.api.types.is_bool_dtype(series.dtype)
 
@@ -175,7 +175,7 @@ def filter_results(df, filters: Mapping[str, Any] | Iterable[str] | None):
     strings ``"column=value"`` as given to ``rescon plot --filter`` (the same column twice
     means either value). Values are compared in the column's type.
     """
-    import pandas as pd
+    pd = require("pandas", "data")
 
     if not filters:
         return df
@@ -203,7 +203,7 @@ def filter_results(df, filters: Mapping[str, Any] | Iterable[str] | None):
 
 
 def _as_type(col, key: str, value: Any) -> Any:
-    import pandas as pd
+    pd = require("pandas", "data")
 
     if not isinstance(value, str):
         return value
@@ -254,7 +254,7 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     GraphInputError
         Unknown column (the message lists the available ones), non-numeric ``y``, or no rows.
     """
-    import pandas as pd
+    pd = require("pandas", "data")
 
     named = [c for c in (x, y, by) if c is not None]
     if len(set(named)) < len(named):
@@ -371,7 +371,7 @@ def design_gain(
     difference of ``figure``. One-color rows are left out (every strategy gives the same
     one-color network there). Returns :func:`aggregate` of ``gain`` per ``x`` (and ``by``).
     """
-    import pandas as pd
+    pd = require("pandas", "data")
 
     for name in (figure, x, *([by] if by else [])):
         if name not in df.columns:

@@ -11,6 +11,7 @@ import math
 from collections.abc import Hashable, Iterable, Mapping
 from typing import Any
 
+from rescon.errors import require
 from rescon.network import Network, as_network
 
 __all__ = ["circular_positions", "draw_network", "new_figure", "palette"]
@@ -52,6 +53,7 @@ def _color_ranks(labels: tuple) -> list[int]:
 
 def new_figure(width: float = 4.0, height: float = 4.0, *, ncols: int = 1):
     """A matplotlib figure on an Agg canvas (no pyplot) and its axes (list when ncols > 1)."""
+    require("matplotlib", "plot")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -124,6 +126,7 @@ def draw_network(
     >>> ax.get_title()
     'C4'
     """
+    require("matplotlib", "plot")
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
 

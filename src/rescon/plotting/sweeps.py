@@ -56,7 +56,7 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
     )
     # a text x (algorithm, attack, strategy) is drawn at positions 0, 1, ... in sorted order
     categories = None
-    import pandas as pd
+    import pandas as pd  # ``table`` is a DataFrame: pandas is there
 
     if not pd.api.types.is_numeric_dtype(table[x].dtype):  # bools are numeric (0/1)
         categories = sorted({str(v) for v in table[x]})
