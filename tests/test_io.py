@@ -813,3 +813,18 @@ def test_a_node_declared_twice_alike_is_merged_with_a_note(tmp_path):
     )
     net = read_graph(p)
     assert net.n == 2 and any("declared more than once" in n for n in net.notes)
+
+
+def test_graphml_key_default_gives_nodes_without_data_their_color(tmp_path):
+    """A GraphML <key> with a <default> colors every node that has no <data> of its own
+    (GraphML spec), instead of failing with "node has no color"."""
+    p = tmp_path / "def.graphml"
+    p.write_text(
+        '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+        '<key id="d0" for="node" attr.name="color" attr.type="string">'
+        "<default>red</default></key>"
+        '<graph edgedefault="undirected"><node id="a"><data key="d0">blue</data></node>'
+        '<node id="b"/><node id="c"/><edge source="a" target="b"/>'
+        '<edge source="b" target="c"/></graph></graphml>'
+    )
+    assert read_graph(p).coloring() == {"a": "blue", "b": "red", "c": "red"}

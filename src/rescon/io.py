@@ -209,6 +209,11 @@ def _read_graphml(data: bytes, path: Path):
         attrs = {d.get("key"): (d.text or "") for d in nd.findall(f"{{{reader.NS_GRAPHML}}}data")}
         decls.append((nd.get("id"), attrs))
     _refuse_conflicts(decls, path)
+    # a <key> <default> is the value of every node without its own <data> (GraphML spec);
+    # networkx only records it in graph["node_default"]
+    for name, value in graphs[0].graph.get("node_default", {}).items():
+        for _, attrs_of in graphs[0].nodes(data=True):
+            attrs_of.setdefault(name, value)
     notes = _declaration_notes(graphs[0], [i for i, _ in decls])
     if len(graphs) > 1:
         notes.append("read the first of several graphs in the file")
@@ -610,6 +615,8 @@ def read_graph(
     from rescon.network import as_network
 
     p = Path(path)
+    if p.is_dir():
+        raise GraphInputError(f"graph file {str(p)!r} is a directory, not a file")
     try:
         kind = _resolve_format(p, fmt)
     except GraphInputError:
@@ -669,6 +676,8 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Non
         raise GraphInputError(f"{what} {str(p)!r} is a directory, not a file")
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
+        if parent.exists():
+            raise GraphInputError(f"{what} {str(p)!r}: {str(parent)!r} is not a directory")
         raise GraphInputError(f"{what} {str(p)!r}: directory {str(parent)!r} does not exist")
 
 

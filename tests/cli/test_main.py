@@ -140,3 +140,30 @@ def test_method_help_states_the_auto_switch_points(capsys):
             cli_main.main([cmd, "--help"])
         out = " ".join(capsys.readouterr().out.split())
         assert f"auto = exact up to {n} nodes" in out or f"search up to {n} nodes" in out
+
+
+def test_paths_that_are_directories_or_under_a_file_say_so(tmp_path, capsys):
+    """A directory given as the graph, an output under a plain file, a reproduce --out that
+    is a file, a --fixed directory and a repeated --capacity color get messages that say
+    what is wrong with them."""
+    import networkx as nx
+
+    g = tmp_path / "in.graphml"
+    nx.write_graphml(nx.complete_graph(4), g)
+    plain = tmp_path / "old.csv"
+    plain.write_text("x\n")
+    design = ["design", str(g), "--colors", "3", "--target", "F_total=1"]
+    runs = [
+        (["robustness", str(tmp_path)], "is a directory, not a file"),
+        (
+            ["simulate", str(g), "--F", "1", "--adversaries", "1", "--save", f"{plain}/x.csv"],
+            "is not a directory",
+        ),
+        (["reproduce", "--quick", "--out", str(plain)], "is a file"),
+        ([*design, "--fixed", str(tmp_path)], "--fixed: colors file"),
+        ([*design, "--capacity", "a=4,a=4,c=4"], "color 'a' is given twice"),
+    ]
+    for argv, needle in runs:
+        assert cli_main.main(argv) == 2
+        err = capsys.readouterr().err
+        assert needle in err and len(err.strip().splitlines()) == 1, err

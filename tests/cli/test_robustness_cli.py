@@ -346,7 +346,7 @@ def test_bad_too_large_for_exact(tmp_path, capsys):
     line = one_line_error(
         capsys, p, "--method", "exact", "--check", "r", "--r", "1", must=(str(EXACT_MAX_NODES),)
     )
-    assert "cpsat" in line or "auto" in line
+    assert "--method cpsat" in line and "big.edgelist" in line
 
 
 def test_bad_hostile_graphml(tmp_path, capsys):

@@ -9,6 +9,7 @@ import networkx as nx
 import pytest
 
 from rescon.cli.main import main
+from rescon.errors import GraphInputError
 from rescon.io import write_graph
 
 
@@ -299,3 +300,35 @@ def test_worst_case_refuses_attack_flags_and_init_overflow_is_one_line(
     init.write_text('{"n2": 1' + "0" * 400 + "}")
     code, _, err = run_cli(capsys, graph_file, "--F", 1, "--adversaries", "n0", "--init", init)
     assert code == 2 and "too large for a float" in err and "'n2'" in err
+
+
+def test_adversaries_as_a_json_list_keep_commas_spaces_and_types(tmp_path, capsys):
+    """--adversaries '[...]' names labels with commas or spaces, and the int 1 apart from
+    the string "1"; a malformed list is a one-line error."""
+    p = tmp_path / "sp.json"
+    p.write_text(
+        '{"nodes": [{"id": "a b"}, {"id": "c,d"}, {"id": 1}, {"id": "1"}], "edges": ['
+        '{"source": "a b", "target": "c,d"}, {"source": 1, "target": "c,d"}, '
+        '{"source": "1", "target": "a b"}, {"source": 1, "target": "a b"}]}'
+    )
+    for text, want in (('["c,d"]', ["c,d"]), ("[1]", [1]), ('["1", "a b"]', ["a b", "1"])):
+        code, out, _ = run_cli(capsys, p, "--F", 2, "--adversaries", text, "--json")
+        assert code == 0 and json.loads(out)["adversaries"] == want
+    code, _, err = run_cli(capsys, p, "--F", 1, "--adversaries", "[1")
+    assert code == 2 and "not a valid JSON list" in err
+
+
+def test_save_refuses_labels_that_would_repeat_a_csv_column(tmp_path, capsys):
+    """A node labelled 'step', or two labels printing alike, would repeat a CSV column
+    name: --save is refused before the run, and SimulationResult.to_csv refuses too."""
+    from rescon.consensus import simulate
+
+    G = nx.complete_graph(["step", "a", "b", "c"])
+    p = tmp_path / "s.graphml"
+    write_graph(G, p)
+    out = tmp_path / "t.csv"
+    code, _, err = run_cli(capsys, p, "--F", 1, "--adversaries", "a", "--save", out)
+    assert code == 2 and "'step'" in err and not out.exists()
+    res = simulate(nx.complete_graph([1, "1", "x"]), F=0, steps=2, seed=0)
+    with pytest.raises(GraphInputError, match="share its column name '1'"):
+        res.to_csv(tmp_path / "u.csv")

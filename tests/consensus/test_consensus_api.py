@@ -35,6 +35,8 @@ def colored_path():
         ({"adversaries": ["a", "c"]}, "one color"),
         ({"F": -1}, "`F` must be >= 0"),
         ({"F": 1.5}, "`F` must be a non-negative integer"),
+        ({"F": 2**40}, "`F` must be at most 2147483647"),
+        ({"seed": -5}, "`seed` must be a non-negative integer, got -5"),
         ({"init": [0.0, 1.0]}, "2 values for a graph of 5 nodes"),
         ({"init": [0.0, 1.0, np.nan, 0.0, 0.0]}, "node 'c' is not finite"),
         ({"init": {"b": np.inf}}, "node 'b' is not finite"),

@@ -4,6 +4,7 @@ parameter, and labelled or numpy inputs are read the way the user meant."""
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import networkx as nx
 import numpy as np
@@ -241,3 +242,21 @@ def test_f_local_on_a_time_varying_network_names_the_graph():
         rescon.simulate(tv, F=1, model="local", adversaries=[0, 3])
     ok = TimeVaryingNetwork([nx.cycle_graph(6), nx.cycle_graph(6)])
     assert rescon.simulate(ok, F=1, model="local", adversaries=[0, 3], steps=5).steps == 5
+
+
+@pytest.mark.parametrize(
+    "spec, needle",
+    [
+        ("hold:x=1", "attack 'hold' has no parameter 'x'; accepted: none"),
+        ("hold:args=1", "has no parameter 'args'"),
+        ("extremes:hi=5", "accepted: high, low, mode"),
+        ("constant:value=1,value=2", "parameter 'value' is given twice"),
+    ],
+)
+def test_attack_spec_errors_name_the_parameter(spec, needle):
+    """An unknown attack parameter is named with the accepted ones (never 'args, kwargs'),
+    and a parameter given twice is refused rather than silently keeping the last."""
+    from rescon.consensus.attacks import parse_attack
+
+    with pytest.raises(GraphInputError, match=re.escape(needle)):
+        parse_attack(spec)

@@ -68,7 +68,10 @@ def _per_color(text: str | None, what: str):
         for p in parts:
             key, val = p.split("=", 1)
             key = key.strip()
-            out[int(key) if key.lstrip("-").isdigit() else key] = conv(val.strip())
+            name = int(key) if key.lstrip("-").isdigit() else key
+            if name in out:
+                raise GraphInputError(f"--{what}: color {key!r} is given twice")
+            out[name] = conv(val.strip())
         return out
     if any("=" in p for p in parts):
         raise GraphInputError(f"--{what}: use either a plain list or color=value pairs")
@@ -148,7 +151,10 @@ def run(args) -> int:
     if args.fixed:
         source = f"--fixed file {args.fixed!r}"
         match = LabelMatcher(net.labels, text=True)
-        raw = read_colors(args.fixed, nodes=net.labels)
+        try:
+            raw = read_colors(args.fixed, nodes=net.labels)
+        except GraphInputError as exc:
+            raise GraphInputError(f"--fixed: {exc}") from None
         fixed = {match.find(v, source): c for v, c in raw.items()}
     res = design_coloring(
         net,

@@ -125,6 +125,8 @@ def _validate(args) -> str | None:
 
 def run(args) -> int:
     """Read the graph, run the report or the check, print it."""
+    from rescon.errors import GraphInputError
+
     notion = _validate(args)
 
     net = load_graph(args)
@@ -139,6 +141,14 @@ def run(args) -> int:
             file=sys.stderr,
             flush=True,
         )
+    if args.method == "exact":
+        from rescon.robustness.exact import EXACT_MAX_NODES
+
+        if net.n > EXACT_MAX_NODES:
+            raise GraphInputError(
+                f"{args.file}: {net.n} nodes, more than the exact method's {EXACT_MAX_NODES} "
+                f"(it needs 2^n bytes per pass); use --method cpsat (or auto) instead"
+            )
     if notion is None:
         # figures left open by Ctrl-C carry the note "interrupted (Ctrl-C)"
         with graceful():

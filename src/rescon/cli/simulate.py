@@ -78,7 +78,8 @@ def register(subparsers) -> None:
         "--adversaries",
         default="",
         metavar="A,B,...",
-        help="comma-separated adversary labels, or 'worst-case' for the attack "
+        help="comma-separated adversary labels, a JSON list (for labels with commas or "
+        "spaces, or of a given type: '[\"a b\", 3]'), or 'worst-case' for the attack "
         "built from a robustness certificate (Theorem 1a)",
     )
     p.add_argument(
@@ -126,6 +127,27 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_graph_input_args(p)
     p.set_defaults(run=run)
+
+
+def _adversary_labels(text: str, net, match) -> list:
+    """--adversaries as labels: a JSON list keeps spaces, commas and types (its values are
+    matched as the objects they are), else comma-separated text."""
+    from rescon.errors import GraphInputError
+    from rescon.io import LabelMatcher
+
+    if not text.lstrip().startswith("["):
+        tokens = [t.strip() for t in text.split(",") if t.strip()]
+        return [match.find(t, "--adversaries") for t in tokens]
+    try:
+        items = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise GraphInputError(f"--adversaries: not a valid JSON list ({exc.msg})") from None
+    if not isinstance(items, list) or not all(
+        isinstance(x, str | int | float) and not isinstance(x, bool) for x in items
+    ):
+        raise GraphInputError("--adversaries: a JSON list must hold strings or numbers")
+    typed = LabelMatcher(net.labels)
+    return [typed.find(x, "--adversaries") for x in items]
 
 
 def _read_init(path: str, match) -> dict:
@@ -207,6 +229,10 @@ def run(args) -> int:
     if args.plot:
         check_figure_path(args.plot, "--plot")
     net = load_graph(args)
+    if args.save:
+        from rescon.consensus.result import check_csv_labels
+
+        check_csv_labels(net.labels)  # before the run, which would be lost otherwise
     from rescon.io import LabelMatcher
 
     match = LabelMatcher(net.labels, text=True)
@@ -266,8 +292,7 @@ def run(args) -> int:
         attack: Any = worst.attack
         allow = args.allow_any_adversaries or not worst.one_color
     else:
-        tokens = [t.strip() for t in args.adversaries.split(",") if t.strip()]
-        adversaries = [match.find(t, "--adversaries") for t in tokens]
+        adversaries = _adversary_labels(args.adversaries, net, match)
         init = _read_init(args.init, match) if args.init else None
         attack = args.attack if args.attack is not None else "constant:value=1000"
         allow = args.allow_any_adversaries

@@ -506,21 +506,28 @@ def parse_attack(spec: str | Attack | None) -> Attack:
         valid = ", ".join(sorted(ATTACKS))
         raise GraphInputError(f"unknown attack {spec!r}; valid attacks: {valid}")
     cls = ATTACKS[name]
+    import inspect
+
+    # named parameters only: an attack without its own __init__ shows object's *args/**kwargs
+    accepted = [
+        p.name
+        for p in inspect.signature(cls.__init__).parameters.values()
+        if p.name != "self" and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)
+    ]
     kwargs: dict[str, Any] = dict(preset)
+    given: set[str] = set()
     for item in filter(None, (p.strip() for p in rest.split(","))):
         key, eq, val = item.partition("=")
         key = key.strip()
         if not eq or not key:
             raise GraphInputError(f"attack parameter {item!r} must look like key=value")
+        if key not in accepted:
+            raise GraphInputError(
+                f"attack {name!r} has no parameter {key!r}; "
+                f"accepted: {', '.join(accepted) or 'none'}"
+            )
+        if key in given:
+            raise GraphInputError(f"attack {name!r}: parameter {key!r} is given twice")
+        given.add(key)
         kwargs[key] = _parse_value(key, val.strip(), cls)
-    try:
-        return cls(**kwargs)
-    except TypeError:
-        import inspect
-
-        accepted = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
-        bad = [k for k in kwargs if k not in accepted]
-        raise GraphInputError(
-            f"attack {name!r} has no parameter {bad[0] if bad else '?'!r}; "
-            f"accepted: {', '.join(accepted) or 'none'}"
-        ) from None
+    return cls(**kwargs)

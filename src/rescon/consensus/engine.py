@@ -87,6 +87,8 @@ def _seed_sequence(seed: Any) -> np.random.SeedSequence:
         return seed
     if isinstance(seed, np.random.Generator):
         return np.random.SeedSequence(int(seed.integers(2**63)))
+    if isinstance(seed, int | np.integer) and not isinstance(seed, bool) and seed < 0:
+        raise GraphInputError(f"`seed` must be a non-negative integer, got {seed}")
     try:
         return np.random.SeedSequence(seed)
     except (TypeError, ValueError):

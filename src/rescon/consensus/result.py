@@ -30,6 +30,21 @@ def _num(v: Any) -> Any:
     return v
 
 
+def check_csv_labels(labels) -> None:
+    """Refuse node labels that would make the CSV's header ambiguous: one printing as
+    ``step`` (the step column) or two printing alike (the int 1 and the string "1")."""
+    seen: set[str] = {"step"}
+    for lab in labels:
+        name = str(lab)
+        if name in seen:
+            what = "the step column" if name == "step" else "another node's column"
+            raise GraphInputError(
+                f"CSV export: node {lab!r} would share its column name {name!r} with {what}; "
+                "relabel the node or use to_pandas()"
+            )
+        seen.add(name)
+
+
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """Trajectories and verdicts of one run of W-MSR or RCP-C.
@@ -173,6 +188,7 @@ class SimulationResult:
         traj = self._trajectories()
         if traj.ndim != 2:
             raise GraphInputError("CSV export handles scalar states only; use to_pandas()")
+        check_csv_labels(self.labels)
         lines = [",".join(["step", *(_csv_field(str(lab)) for lab in self.labels)])]
         for t in range(traj.shape[0]):
             row = [str(t)] + ["" if np.isnan(v) else repr(float(v)) for v in traj[t]]

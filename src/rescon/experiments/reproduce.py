@@ -52,6 +52,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from rescon.errors import GraphInputError
 from rescon.experiments.paper_graphs import (
     FIG6_LOCAL,
     FIG6_TOTAL,
@@ -1476,6 +1477,9 @@ def reproduce(
     """
     t0 = time.perf_counter()
     out = Path(out_dir)
+    for p in (out, *out.parents):
+        if p.exists() and not p.is_dir():
+            raise GraphInputError(f"output directory {str(out)!r}: {str(p)!r} is a file")
     (out / "figures").mkdir(parents=True, exist_ok=True)
     (out / "graphs").mkdir(parents=True, exist_ok=True)
     previous = _previous_outputs(out)

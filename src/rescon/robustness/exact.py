@@ -98,7 +98,7 @@ def _check_size(net: Network) -> None:
     if net.n > EXACT_MAX_NODES:
         raise GraphInputError(
             f"the graph has {net.n} nodes; the exact method handles at most {EXACT_MAX_NODES} "
-            f'(it needs 2^n bytes per pass); use method="cpsat" (CLI: --method cpsat) instead'
+            f"(it needs 2^n bytes per pass); use --method cpsat (Python: method='cpsat') instead"
         )
 
 
