@@ -31,7 +31,7 @@ def test_broken_install_says_what_failed(monkeypatch):
     """Installed, but a dependency of it is missing or it fails to load: not 'missing'."""
     err = ModuleNotFoundError("No module named 'google.protobuf'", name="google.protobuf")
     monkeypatch.setattr(importlib, "import_module", _raising(err))
-    with pytest.raises(MissingDependencyError, match="could not be imported.*google.protobuf"):
+    with pytest.raises(MissingDependencyError, match="installed but could not.*google.protobuf"):
         require("ortools.sat.python.cp_model", "solvers")
 
 
@@ -73,3 +73,32 @@ def test_sweep_plot_and_view_paths_name_the_extra(
     monkeypatch.setitem(sys.modules, blocked, None)
     with pytest.raises(MissingDependencyError, match=rf"rescon\[{extra}\]"):
         fn(arg)
+
+
+def test_a_missing_part_of_an_installed_package_is_not_called_missing(monkeypatch):
+    """ortools installed without its ortools.sat part: the package is broken, not missing
+    (installing the extra again would not help)."""
+    err = ModuleNotFoundError("No module named 'ortools.sat'", name="ortools.sat")
+    monkeypatch.setattr(importlib, "import_module", _raising(err))
+    with pytest.raises(MissingDependencyError, match="installed but could not.*'ortools'"):
+        require("ortools.sat.python.cp_model", "solvers")
+
+
+def test_ctrl_c_while_auto_looks_for_cpsat_is_an_interrupt(monkeypatch):
+    """method="auto" past the exact size probes the CP-SAT backend; a Ctrl-C turned into
+    ImportError there is still a Ctrl-C, not a fallback or "not available"."""
+    import networkx as nx
+
+    from rescon.network import as_network
+    from rescon.robustness import api
+
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as ki:
+            raise ImportError("initialization failed") from ki
+    except ImportError as err:
+        wrapped = err
+    monkeypatch.setattr(api.importlib, "import_module", _raising(wrapped))
+    with pytest.raises(KeyboardInterrupt):
+        api.resolve_method("auto", as_network(nx.path_graph(api.AUTO_EXACT_MAX_NODES + 1)))

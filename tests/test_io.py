@@ -776,7 +776,7 @@ def test_csv_color_override_uses_the_graphs_own_color_values(tmp_path):
             "c.json",
             '{"nodes": [{"id": "a", "color": 1}, {"id": "a", "color": 2}, {"id": "b"}], '
             '"edges": []}',
-            "declared twice with different attributes",
+            "declared twice with different 'color' values",
         ),
         (
             "c.graphml",
@@ -784,7 +784,7 @@ def test_csv_color_override_uses_the_graphs_own_color_values(tmp_path):
             '<key id="d0" for="node" attr.name="color" attr.type="string"/>'
             '<graph edgedefault="undirected"><node id="a"><data key="d0">r</data></node>'
             '<node id="a"><data key="d0">g</data></node><node id="b"/></graph></graphml>',
-            "declared twice with different attributes",
+            "declared twice with different 'color' values",
         ),
         (
             "n.graphml",
@@ -828,3 +828,109 @@ def test_graphml_key_default_gives_nodes_without_data_their_color(tmp_path):
         '<edge source="b" target="c"/></graph></graphml>'
     )
     assert read_graph(p).coloring() == {"a": "blue", "b": "red", "c": "red"}
+
+
+def test_legitimate_files_the_new_checks_must_not_refuse(tmp_path):
+    """Valid input stays valid: edge lists whose labels start with '[' or '<' (and any file
+    read with fmt="edgelist"), GML node/edge attributes named 'directed', repeated node
+    declarations that agree (no data, a default spelled out, 1 and 1.0 for a double), a
+    JSON 'directed' of 0, 1 or null, and an igraph-style GML file refused as an edge list
+    only under an edge-list extension."""
+    p = tmp_path / "brackets.edgelist"
+    nx.write_edgelist(nx.Graph([("[a]", "[b]")]), p, data=False)
+    assert sorted(read_graph(p).labels) == ["[a]", "[b]"]
+    angle = tmp_path / "angle.txt"
+    angle.write_text("<in> <out>\n")
+    assert sorted(read_graph(angle).labels) == ["<in>", "<out>"]
+    odd = tmp_path / "odd.txt"
+    odd.write_text('{"a" b\n')
+    with pytest.raises(GraphInputError, match="looks like JSON"):
+        read_graph(odd)
+    assert sorted(read_graph(odd, fmt="edgelist").labels) == ["b", '{"a"']
+    G = nx.Graph([(0, 1), (1, 2)])
+    G.nodes[0]["directed"] = "yes"
+    G.edges[0, 1]["directed"] = 2.5
+    gml = tmp_path / "g.gml"
+    nx.write_gml(G, gml)
+    assert not read_graph(gml).directed
+    ns = 'xmlns="http://graphml.graphdrawing.org/xmlns"'
+    for body in (
+        '<key id="d0" for="node" attr.name="color" attr.type="string"/>'
+        '<graph edgedefault="undirected"><node id="a"><data key="d0">red</data></node>'
+        '<node id="a"/><node id="b"><data key="d0">red</data></node></graph>',
+        '<key id="d0" for="node" attr.name="color" attr.type="string"><default>red</default>'
+        '</key><graph edgedefault="undirected"><node id="a"/>'
+        '<node id="a"><data key="d0">red</data></node><node id="b"/></graph>',
+        '<key id="d0" for="node" attr.name="color" attr.type="double"/>'
+        '<graph edgedefault="undirected"><node id="a"><data key="d0">1</data></node>'
+        '<node id="a"><data key="d0">1.0</data></node><node id="b"><data key="d0">1</data>'
+        "</node></graph>",
+    ):
+        f = tmp_path / "dup.graphml"
+        f.write_text(f"<graphml {ns}>{body}</graphml>")
+        net = read_graph(f)
+        assert net.n == 2 and net.n_colors == 1
+    for flag, directed in (("0", False), ("1", True), ("null", False)):
+        j = tmp_path / "d.json"
+        j.write_text(
+            f'{{"directed": {flag}, "nodes": [{{"id": "a"}}, {{"id": "b"}}], '
+            '"edges": [{"source": "a", "target": "b"}]}'
+        )
+        assert read_graph(j).directed is directed
+    igraph = (
+        'Creator "igraph version 0.10"\nVersion 1\ngraph\n[\n  directed 0\n  node [ id 0 ]\n]\n'
+    )
+    (tmp_path / "ig.txt").write_text(igraph)
+    with pytest.raises(GraphInputError, match="looks like GML"):
+        read_graph(tmp_path / "ig.txt")
+
+
+def test_gml_directed_is_read_from_the_graph_itself(tmp_path):
+    """The GML direction check looks at the graph's own 'directed' key, also on one line."""
+    p = tmp_path / "one.gml"
+    p.write_text('graph [ directed "0" node [ id 0 label "a" ] node [ id 1 label "b" ] ]')
+    with pytest.raises(GraphInputError, match="must be 0 or 1"):
+        read_graph(p)
+
+
+def test_unhashable_json_ids_and_graphml_all_defaults(tmp_path):
+    """A JSON id that is an object is a one-line input error; a GraphML key default declared
+    for="all" colors nodes too."""
+    j = tmp_path / "j.json"
+    j.write_text('{"nodes": [{"id": {"x": 1}}, {"id": "a"}], "edges": []}')
+    with pytest.raises(GraphInputError, match="not a usable label"):
+        read_graph(j)
+    g = tmp_path / "all.graphml"
+    g.write_text(
+        '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+        '<key id="d0" for="all" attr.name="color" attr.type="string"><default>red</default>'
+        '</key><graph edgedefault="undirected"><node id="a"><data key="d0">blue</data>'
+        '</node><node id="b"/></graph></graphml>'
+    )
+    assert read_graph(g).coloring() == {"a": "blue", "b": "red"}
+
+
+def test_color_alignment_is_for_csv_cells_only(tmp_path):
+    """A CSV cell '2' becomes the graph's numeric color 2.0; a JSON colors file's string
+    "2" keeps its type (JSON colors keep their type)."""
+    G = nx.Graph([("a", "b"), ("b", "c")])
+    nx.set_node_attributes(G, {"a": 1.0, "b": 2.0, "c": 2.0}, "color")
+    path = tmp_path / "f.graphml"
+    nx.write_graphml(G, path)
+    (tmp_path / "c.csv").write_text("a,2\n")
+    assert read_graph(path, colors=tmp_path / "c.csv").coloring()["a"] == 2.0
+    (tmp_path / "c.json").write_text('{"a": "2"}')
+    assert read_graph(path, colors=tmp_path / "c.json").coloring()["a"] == "2"
+
+
+def test_colors_file_keys_several_labels_print_as_are_ambiguous(tmp_path):
+    """A colors file's key "1" on a graph with nodes 1 and "1" is an error (a file cannot
+    say which); a Python mapping's keys are the caller's own objects and match exactly."""
+    p = tmp_path / "amb.json"
+    p.write_text('{"nodes": [{"id": 1}, {"id": "1"}], "edges": [{"source": 1, "target": "1"}]}')
+    c = tmp_path / "c.json"
+    c.write_text('{"1": "red"}')
+    with pytest.raises(GraphInputError, match="ambiguous"):
+        read_graph(p, colors=c)
+    net = read_graph(p, colors={1: "red", "1": "blue"})
+    assert net.coloring() == {1: "red", "1": "blue"}

@@ -13,6 +13,8 @@ __all__ = [
     "ResconError",
     "SolverError",
     "ThreatModelError",
+    "require",
+    "reraise_interrupt",
 ]
 
 
@@ -33,11 +35,14 @@ class SolverError(ResconError, RuntimeError):
 
 
 class MissingDependencyError(ResconError, ImportError):
-    """An optional dependency is not installed; the message names the extra to install."""
+    """An optional dependency is not installed (the message names the extra to install) or
+    is installed but cannot be imported (the message says what failed)."""
 
 
 def require(module: str, extra: str):
-    """Import an optional dependency or raise :class:`MissingDependencyError`.
+    """Import an optional dependency or raise :class:`MissingDependencyError`, whose
+    message says whether the package is missing (install the extra) or installed but
+    broken; a Ctrl-C during the import stays a ``KeyboardInterrupt``.
 
     Parameters
     ----------
@@ -52,17 +57,17 @@ def require(module: str, extra: str):
         return importlib.import_module(module)
     except ImportError as exc:
         reraise_interrupt(exc)
-        missing = isinstance(exc, ModuleNotFoundError) and (
-            exc.name is not None and (module == exc.name or module.startswith(exc.name + "."))
-        )
-        if missing:
+        top = module.split(".")[0]
+        if isinstance(exc, ModuleNotFoundError) and exc.name == top:
             raise MissingDependencyError(
                 f"optional dependency {module!r} is missing: pip install 'rescon[{extra}]'"
             ) from exc
-        # installed but broken (a dependency of it missing, a bad build): say what failed
+        # installed but broken (a part or a dependency of it missing, a bad build, an
+        # incompatible version): reinstalling rescon would not help, the package would
         raise MissingDependencyError(
-            f"optional dependency {module!r} could not be imported ({exc}); reinstall it: "
-            f"pip install --force-reinstall 'rescon[{extra}]'"
+            f"optional dependency {module!r} is installed but could not be imported ({exc}); "
+            f"repair the installation of {top!r} (the versions rescon needs: the "
+            f"'rescon[{extra}]' extra)"
         ) from exc
 
 

@@ -38,11 +38,16 @@ comes from a separate colors file: a JSON object ``{"node": color, ...}`` or a t
 ``id``, ``label``, ``name``, ``vertex`` and that cell is not a node of the graph). The colors
 file overrides the attribute node by node. JSON object keys and CSV cells are strings, so a
 key that is not a node label as such is matched against ``str(label)`` (an int GML or JSON
-id ``3`` is found by the key ``"3"``); a key matching no node is an error naming the node and
-the file. A graph without any color is a one-color network.
+id ``3`` is found by the key ``"3"``; a key that several labels print as, such as the int 1
+and the string "1", is an error); a key matching no node is an error naming the node and
+the file. A CSV color is text, so where the graph's own colors are numbers a CSV cell
+``2`` is the graph's color ``2`` (or ``2.0``); JSON colors keep their type. A GraphML
+``<key>`` default colors the nodes without their own ``<data>``. A graph without any color
+is a one-color network.
 
 Self-loops and duplicate edges are ignored; :attr:`rescon.Network.notes` says how many,
-and also names nodes a GraphML or JSON file declares twice or uses in an edge undeclared.
+and also names nodes a GraphML or JSON file declares twice (when the declarations agree;
+two values for one attribute are an error) or uses in an edge undeclared.
 
 Writing is atomic: the file is written to a temporary file in the same directory and moved
 into place with :func:`os.replace`, so an interrupted write never leaves a truncated file.
@@ -201,17 +206,24 @@ def _read_graphml(data: bytes, path: Path):
             f"{path}: edgedefault must be 'directed' or 'undirected', "
             f"got {first.get('edgedefault')!r}"
         )
+    # a <key> <default> (for="node" or "all") is the value of every node without its own
+    # <data> (GraphML spec); networkx only records the for="node" ones, in node_default
+    keys, key_defaults = reader.find_graphml_keys(root)
+    node_defaults = {
+        keys[k]["name"]: v for k, v in key_defaults.items() if keys[k]["for"] in ("node", "all")
+    }
     elems = [] if first is None else list(first.iter(f"{{{reader.NS_GRAPHML}}}node"))
     decls = []
     for k, nd in enumerate(elems):
         if nd.get("id") is None:
             raise GraphInputError(f"{path}: node #{k} of the GraphML file has no 'id'")
-        attrs = {d.get("key"): (d.text or "") for d in nd.findall(f"{{{reader.NS_GRAPHML}}}data")}
+        try:
+            attrs = {**node_defaults, **reader.decode_data_elements(keys, nd)}
+        except (nx.NetworkXError, ValueError, KeyError, TypeError) as exc:
+            raise GraphInputError(f"{path}: invalid GraphML: {exc}") from None
         decls.append((nd.get("id"), attrs))
     _refuse_conflicts(decls, path)
-    # a <key> <default> is the value of every node without its own <data> (GraphML spec);
-    # networkx only records it in graph["node_default"]
-    for name, value in graphs[0].graph.get("node_default", {}).items():
+    for name, value in node_defaults.items():
         for _, attrs_of in graphs[0].nodes(data=True):
             attrs_of.setdefault(name, value)
     notes = _declaration_notes(graphs[0], [i for i, _ in decls])
@@ -221,24 +233,32 @@ def _read_graphml(data: bytes, path: Path):
 
 
 def _refuse_conflicts(decls: list[tuple[Any, dict]], path: Path) -> None:
-    """Refuse two declarations of one node that disagree (say, on its color), and ids that
-    differ in the file but are one node in Python (``1``, ``1.0`` and ``true``): merging
-    them would keep one side's data silently."""
+    """Refuse two declarations of one node that give one attribute two values (say, two
+    colors), and ids that differ in the file but are one node in Python (``1``, ``1.0`` and
+    ``true``): merging them would keep one side's value silently. ``decls`` holds each
+    declaration's parsed attributes (defaults included); a declaration that leaves an
+    attribute out does not disagree with one that sets it."""
     first: dict[Any, tuple[Any, dict]] = {}
     for i, data in decls:
+        try:
+            hash(i)
+        except TypeError:
+            raise GraphInputError(f"{path}: the node id {i!r} is not a usable label") from None
         if i not in first:
-            first[i] = (i, data)
+            first[i] = (i, dict(data))
             continue
         j, before = first[i]
         if type(j) is not type(i) or repr(j) != repr(i):
             raise GraphInputError(
                 f"{path}: the node ids {j!r} and {i!r} would be one node; use distinct labels"
             )
-        if before != data:
-            raise GraphInputError(
-                f"{path}: node {i!r} is declared twice with different attributes "
-                f"({before} and {data})"
-            )
+        for name in before.keys() & data.keys():
+            if before[name] != data[name]:
+                raise GraphInputError(
+                    f"{path}: node {i!r} is declared twice with different {name!r} values "
+                    f"({before[name]!r} and {data[name]!r})"
+                )
+        before.update(data)
 
 
 def _declaration_notes(g, ids: list) -> list[str]:
@@ -261,14 +281,36 @@ def _declaration_notes(g, ids: list) -> list[str]:
     return notes
 
 
+_GML_TOKEN = re.compile(r'"[^"]*"|\[|\]|[^\s\[\]"]+')
+
+
+def _gml_graph_key(text: str, key: str) -> str | None:
+    """The raw value of ``key`` directly inside the top ``graph [ ... ]`` (not a node's or
+    an edge's attribute of that name), or None. GML is ``key value`` pairs, a value being a
+    token or a ``[ ... ]`` list."""
+    tokens = _GML_TOKEN.findall(text)
+    depth, expect_key = 0, True
+    for k, tok in enumerate(tokens):
+        if tok in ("[", "]"):
+            depth += 1 if tok == "[" else -1
+            expect_key = True
+        elif depth == 1 and expect_key:
+            if tok == key and k + 1 < len(tokens):
+                return tokens[k + 1]
+            expect_key = False
+        elif depth == 1:
+            expect_key = True
+    return None
+
+
 def _read_gml(text: str, path: Path):
     import networkx as nx
 
     notes: list[str] = []
-    flag = re.search(r"^\s*directed\s+(\S+)", text, re.M)
-    if flag and flag.group(1) not in ("0", "1"):
+    flag = _gml_graph_key(text, "directed")
+    if flag is not None and flag not in ("0", "1"):
         # networkx takes any value it can read as true ("0" in quotes included)
-        raise GraphInputError(f"{path}: GML 'directed' must be 0 or 1, got {flag.group(1)}")
+        raise GraphInputError(f"{path}: GML 'directed' must be 0 or 1, got {flag}")
 
     def parse(src: str, label: str):
         return nx.parse_gml(src.splitlines(), label=label)
@@ -316,9 +358,10 @@ def _read_json(text: str, path: Path):
             f"{path}: not networkx node-link JSON (expected an object with a 'nodes' list)"
         )
     data = dict(data)
-    if "directed" in data and not isinstance(data["directed"], bool):
+    flag = data.get("directed")
+    if not (flag is None or isinstance(flag, bool) or (isinstance(flag, int) and flag in (0, 1))):
         # networkx would take any truthy value ("false", "no") as directed
-        raise GraphInputError(f"{path}: 'directed' must be true or false, got {data['directed']!r}")
+        raise GraphInputError(f"{path}: 'directed' must be true or false, got {flag!r}")
     for i, nd in enumerate(data["nodes"] if isinstance(data["nodes"], list) else [None]):
         if not isinstance(nd, dict) or "id" not in nd:
             # networkx would number such nodes silently; labels must come from the file
@@ -351,15 +394,17 @@ def _read_json(text: str, path: Path):
 
 
 _OTHER_FORMATS = (
-    (re.compile(r"<"), "GraphML/XML", "graphml"),
-    (re.compile(r"[{\[]"), "JSON", "json"),
-    (re.compile(r"(?:graph|Creator\b[^\n]*\n\s*graph)\s*\["), "GML", "gml"),
+    (re.compile(r"<(?:\?xml|graphml|!DOCTYPE)", re.I), "GraphML/XML", "graphml"),
+    (re.compile(r'\{\s*"'), "JSON", "json"),
+    # igraph, yEd and Cytoscape write Creator / Version lines before the graph
+    (re.compile(r"(?:(?:Creator|Version|comment)\b[^\n]*\n\s*)*graph\s*\["), "GML", "gml"),
 )
 
 
 def _refuse_other_format(text: str, path: Path) -> None:
-    """An edge list never starts like an XML, JSON or GML document: such a file under an
-    edge-list extension would otherwise be read as an edge list of its tokens."""
+    """An edge list does not start like an XML, JSON or GML document: such a file under an
+    edge-list extension would otherwise be read as an edge list of its tokens. Only used
+    when the format came from the extension (``fmt="edgelist"`` reads the file as asked)."""
     head = text.lstrip("\ufeff \t\r\n")
     for pattern, name, fmt in _OTHER_FORMATS:
         if pattern.match(head):
@@ -369,10 +414,13 @@ def _refuse_other_format(text: str, path: Path) -> None:
             )
 
 
-def _read_edgelist(text: str, path: Path, *, directed: bool | None, csv_style: bool):
+def _read_edgelist(
+    text: str, path: Path, *, directed: bool | None, csv_style: bool, sniff: bool = True
+):
     import networkx as nx
 
-    _refuse_other_format(text, path)
+    if sniff:
+        _refuse_other_format(text, path)
     notes: list[str] = []
     nodes: list[str] = []
     edges: list[tuple[str, str]] = []
@@ -452,6 +500,11 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
         Missing or unreadable file, invalid JSON, a row without exactly two cells, or a
         node given two different colors; the message names the file (and line).
     """
+    return _read_colors(path, nodes)[0]
+
+
+def _read_colors(path: str | os.PathLike, nodes: Iterable[Hashable] | None) -> tuple[dict, bool]:
+    """:func:`read_colors` and whether the file was CSV (whose colors are text)."""
     p = Path(path)
     text = _decode(_read_bytes(p, "colors file"), p, "colors file")
     if p.suffix.lower() == ".json" or text.lstrip().startswith("{"):
@@ -472,7 +525,7 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
                     f"colors file {str(p)!r}: node {k!r} has no usable color ({v!r})"
                 )
             out[k] = v
-        return out
+        return out, False
     node_strs = None if nodes is None else {str(x) for x in nodes}
     out = {}
     first = True
@@ -503,7 +556,7 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
                 f"({out[node]!r} and {color!r})"
             )
         out[node] = color
-    return out
+    return out, True
 
 
 class LabelMatcher:
@@ -543,17 +596,30 @@ class LabelMatcher:
 
 
 def _align_color_types(g, mapping: dict, color_attr: str) -> dict:
-    """A colors file's text ``"1"`` is the graph's own color ``1`` when the graph already
-    uses it: a CSV cell is always text, and without this a partial override would turn one
-    color into two."""
+    """A CSV colors file's text ``"1"`` is the graph's own color ``1`` (or ``1.0``) when the
+    graph already uses it: a CSV cell is always text, and without this a partial override
+    would turn one color into two. (JSON colors keep their type.)"""
     own: dict[str, Any] = {}
+    numeric: dict[float, Any] = {}
     for _, data in g.nodes(data=True):
         c = data.get(color_attr)
-        if c is not None and not isinstance(c, str):
-            own.setdefault(str(c), c)
-    if not own:
-        return mapping
-    return {v: own.get(c, c) if isinstance(c, str) else c for v, c in mapping.items()}
+        if c is None or isinstance(c, str):
+            continue
+        own.setdefault(str(c), c)
+        if isinstance(c, int | float) and not isinstance(c, bool):
+            numeric.setdefault(float(c), c)
+
+    def same(c: Any) -> Any:
+        if not isinstance(c, str):
+            return c
+        if c in own:
+            return own[c]
+        try:
+            return numeric.get(float(c), c)
+        except ValueError:
+            return c
+
+    return mapping if not own else {v: same(c) for v, c in mapping.items()}
 
 
 def _match_colors(graph, colors: Mapping, source: str) -> dict:
@@ -603,7 +669,11 @@ def read_graph(
     GraphInputError
         Missing/unreadable file, unknown format, malformed or unsafe content, an empty
         graph, a colors file naming an unknown node, or a node without a color while others
-        have one. Every message names the file.
+        have one. Also ambiguous content: a GraphML, JSON or GML document under an
+        edge-list extension (without ``fmt``), a direction flag that is not a boolean, two
+        declarations of a node giving one attribute two values, ids that are one node in
+        Python (``1`` and ``true``), or a GraphML node without an id. Every message names
+        the file.
 
     Examples
     --------
@@ -634,7 +704,9 @@ def read_graph(
         elif kind == "json":
             g, notes = _read_json(text, p)
         else:
-            g, notes = _read_edgelist(text, p, directed=directed, csv_style=_is_csv(p, fmt))
+            g, notes = _read_edgelist(
+                text, p, directed=directed, csv_style=_is_csv(p, fmt), sniff=fmt is None
+            )
     if kind != "edgelist" and directed is not None and directed != g.is_directed():
         if directed:
             g = g.to_directed()
@@ -652,10 +724,10 @@ def read_graph(
         if isinstance(colors, Mapping):
             raw, csource = dict(colors), "colors"
         else:
-            raw = read_colors(colors, nodes=g.nodes)
+            raw, is_csv = _read_colors(colors, g.nodes)
             csource = f"colors file {str(colors)!r}"
         mapping = _match_colors(g, raw, csource)
-        if not isinstance(colors, Mapping) and color_attr is not None:
+        if not isinstance(colors, Mapping) and is_csv and color_attr is not None:
             mapping = _align_color_types(g, mapping, color_attr)
         source = f"{p} (colors from {csource})" if csource != "colors" else source
     try:

@@ -116,6 +116,10 @@ def test_argparse_errors_are_one_line_naming_the_command(capsys):
     for argv, needle in (
         (["simulate", "g.graphml"], "required: --F"),
         (["robustness", "g.graphml", "--method", "foo"], "invalid choice: 'foo'"),
+        (
+            ["simulate", "g.graphml", "--F", "1", "--bogus"],
+            "arguments: --bogus (see rescon simulate",
+        ),
     ):
         with pytest.raises(SystemExit) as exc:
             cli_main.main(argv)
@@ -167,3 +171,16 @@ def test_paths_that_are_directories_or_under_a_file_say_so(tmp_path, capsys):
         assert cli_main.main(argv) == 2
         err = capsys.readouterr().err
         assert needle in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_file_named_dash_is_an_ordinary_path(tmp_path, capsys, monkeypatch):
+    """rescon reads and writes '-' as a file name, so '--out -' next to the input '-' is
+    the same file and refused."""
+    import networkx as nx
+
+    monkeypatch.chdir(tmp_path)
+    nx.write_graphml(nx.path_graph(4), tmp_path / "-")
+    before = (tmp_path / "-").read_bytes()
+    argv = ["augment", "-", "--format", "graphml", "--target", "r=2", "--out", "-"]
+    assert cli_main.main(argv) == 2
+    assert "same file" in capsys.readouterr().err and (tmp_path / "-").read_bytes() == before

@@ -251,6 +251,7 @@ def test_f_local_on_a_time_varying_network_names_the_graph():
         ("hold:args=1", "has no parameter 'args'"),
         ("extremes:hi=5", "accepted: high, low, mode"),
         ("constant:value=1,value=2", "parameter 'value' is given twice"),
+        ("nan:value=inf", "attack 'nan' fixes value=nan"),
     ],
 )
 def test_attack_spec_errors_name_the_parameter(spec, needle):

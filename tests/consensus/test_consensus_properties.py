@@ -6,6 +6,7 @@ import itertools
 
 import networkx as nx
 import numpy as np
+from brute3n import BruteGraph, brute_one_color_classic
 from graph_strategies import colored_graphs
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -208,7 +209,7 @@ def test_wmsr_worst_case_uses_one_color_whenever_a_one_color_pair_exists():
         nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
         F = 1 + trial % 2
         net = as_network(G)
-        brute = brute_one_color_pair(net, F)
+        brute = brute_one_color_classic(BruteGraph(G), F + 1, F + 1)
         wc = worst_case_attack(G, F, algorithm="wmsr")
         if wc is None:
             assert brute_violating_pair(net, F, False) is None
@@ -219,22 +220,6 @@ def test_wmsr_worst_case_uses_one_color_whenever_a_one_color_pair_exists():
             res = wc.simulate(G, steps=200, allow_any_adversaries=False)
             assert not res.agreement and res.safety_held
     assert seen >= 10
-
-
-def brute_one_color_pair(net, F):
-    """A pair violating classic (F+1, F+1) whose valid nodes share one color, by brute force."""
-    r = F + 1
-    for assign in itertools.product((0, 1, 2), repeat=net.n):
-        S1 = {i for i in range(net.n) if assign[i] == 1}
-        S2 = {i for i in range(net.n) if assign[i] == 2}
-        if not S1 or not S2:
-            continue
-        X1, X2 = valid_nodes(net, S1, r, False), valid_nodes(net, S2, r, False)
-        if len(X1) == len(S1) or len(X2) == len(S2) or len(X1) + len(X2) >= r:
-            continue
-        if len({int(net.colors[v]) for v in X1 + X2}) <= 1:
-            return S1, S2
-    return None
 
 
 def test_rcpc_tolerates_what_wmsr_cannot_on_a_colored_graph():
@@ -307,3 +292,37 @@ def test_huge_finite_states_average_as_their_scaled_copies(n, F, algorithm, weig
     ]
     assert np.isfinite(runs[1]).all()
     assert np.array_equal(np.asarray(runs[1]), np.asarray(runs[0]) * 2.0**1020)
+
+
+def test_wmsr_one_color_fallback_past_the_exact_size_uses_a_colored_pair(monkeypatch):
+    """Past the exact pass's size the one-color W-MSR search takes a pair violating
+    (F+1, F+1) with coloring; its classic valid nodes share one color, so the attack it
+    builds blocks W-MSR inside the one-color threat model (forced here on 7 nodes, F = 2,
+    where engine certificates needing two colors occur)."""
+    from rescon.consensus import worst_case as W
+    from rescon.robustness import api
+
+    monkeypatch.setattr(api, "AUTO_EXACT_MAX_NODES", 3)
+    found = []
+    real = W._one_color_wmsr_pair
+
+    def spy(*args):
+        pair = real(*args)
+        found.append(pair)
+        return pair
+
+    monkeypatch.setattr(W, "_one_color_wmsr_pair", spy)
+    rng = np.random.default_rng(9)
+    used = 0
+    for trial in range(120):
+        G = nx.gnp_random_graph(7, 0.7, seed=300 + trial)
+        nx.set_node_attributes(G, {v: int(rng.integers(2)) for v in G}, "color")
+        before = len(found)
+        wc = worst_case_attack(G, 2, algorithm="wmsr", method="exact")
+        if len(found) == before or found[-1] is None:
+            continue
+        used += 1
+        assert wc.one_color and len(wc.adversaries) <= 2
+        res = wc.simulate(G, steps=200, allow_any_adversaries=False)
+        assert not res.agreement and res.safety_held
+    assert used >= 3

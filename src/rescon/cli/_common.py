@@ -94,7 +94,7 @@ def check_distinct_paths(inputs: dict[str, Any], outputs: dict[str, Any]) -> Non
 
     seen = [(flag, str(p)) for flag, p in inputs.items() if p]
     for flag, p in outputs.items():
-        if not p or str(p) in ("-", "/dev/stdout", "/dev/stderr"):
+        if not p or str(p) in ("/dev/stdout", "/dev/stderr"):
             continue
         for other, q in seen:
             if _same_file(str(p), q):

@@ -59,7 +59,14 @@ def main(argv: list[str] | None = None) -> int:
     from rescon.errors import ResconError
 
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        # argparse reports unknown flags from the top parser, whose --help does not list the
+        # subcommand's flags: report them from the subcommand's parser instead
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        (sub.choices.get(args.command) or parser).error(
+            f"unrecognized arguments: {' '.join(extra)}"
+        )
     if args.command is None:
         parser.print_help()
         return 2

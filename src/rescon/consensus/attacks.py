@@ -528,6 +528,11 @@ def parse_attack(spec: str | Attack | None) -> Attack:
             )
         if key in given:
             raise GraphInputError(f"attack {name!r}: parameter {key!r} is given twice")
+        if key in preset:
+            raise GraphInputError(
+                f"attack {text.partition(':')[0].strip()!r} fixes {key}={preset[key]}; "
+                f"use {name}:{key}=... instead"
+            )
         given.add(key)
         kwargs[key] = _parse_value(key, val.strip(), cls)
     return cls(**kwargs)

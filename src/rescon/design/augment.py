@@ -290,13 +290,13 @@ def min_edge_augmentation(
         (the paper's 8-node Fig. 3(a): about 2 s) but can take minutes on sparse ones past
         about 10 nodes, where many edges are missing (a 10-node path to 2-robust: about
         20 s); a ``time_limit`` bounds it.
-    color_attr : str
-        Node attribute holding the colors the augmented network keeps.
     time_limit : float, optional
         Seconds; an unfinished exact run falls back to the greedy answer, unproven. The
         heuristic defaults to 60 s (past the exact engine each of its checks is a solver
         call). An augmentation whose check was left undecided has ``feasible=None`` and is
         never reported as a proven minimum.
+    color_attr : str
+        Node attribute holding the colors the augmented network keeps.
 
     Returns
     -------

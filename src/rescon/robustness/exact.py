@@ -98,7 +98,7 @@ def _check_size(net: Network) -> None:
     if net.n > EXACT_MAX_NODES:
         raise GraphInputError(
             f"the graph has {net.n} nodes; the exact method handles at most {EXACT_MAX_NODES} "
-            f"(it needs 2^n bytes per pass); use --method cpsat (Python: method='cpsat') instead"
+            f'(it needs 2^n bytes per pass); use method="cpsat" (CLI: --method cpsat) instead'
         )
 
 
@@ -448,7 +448,34 @@ def one_color_classic_pair(net: Network, r: int, s: int) -> Pair | None:
 
     These are the pairs that let at most ``s - 1`` adversaries *of one color* block W-MSR
     (the worst case of :func:`rescon.consensus.worst_case_attack` under the paper's threat
-    model); ``None`` proves that no such pair exists. Same cost as a colored (r, s) pass.
+    model).
+
+    Parameters
+    ----------
+    net : Network
+        At most :data:`EXACT_MAX_NODES` nodes.
+    r, s : int
+        The classic ``(r, s)`` parameters, >= 1.
+
+    Returns
+    -------
+    (ndarray, ndarray) or None
+        ``(S1, S2)`` in internal indices, or ``None``: proven that no such pair exists.
+
+    Notes
+    -----
+    One sum pass with a channel per color, as for (r, s) with coloring but with classic
+    validity (``d >= r``): O(C n 2^n) time.
+
+    Examples
+    --------
+    >>> import networkx as nx
+    >>> from rescon.network import as_network
+    >>> G = nx.complete_graph(4)
+    >>> G.add_edge(4, 0)                      # a pendant node hanging off node 0
+    >>> nx.set_node_attributes(G, {0: "a", 1: "b", 2: "b", 3: "b", 4: "b"}, "color")
+    >>> [sorted(S.tolist()) for S in one_color_classic_pair(as_network(G), 2, 2)]
+    [[1, 2, 3], [4]]
     """
     r, s = check_params(Notion.CLASSIC_RS, r, s)
     eng = _Engine(net)
