@@ -73,6 +73,19 @@ def test_auto_uses_exact_on_small_graphs():
     assert api.is_robust(net, "classic_r", 1).method == "exact"
 
 
+def test_auto_keeps_the_exact_engine_on_dense_graphs_up_to_its_limit():
+    """Past AUTO_EXACT_MAX_NODES, 'auto' stays exact on dense graphs (mean in-degree at least
+    AUTO_EXACT_DENSITY of n - 1) up to EXACT_MAX_NODES, and takes CP-SAT on sparse ones and
+    past the limit."""
+    n = api.AUTO_EXACT_MAX_NODES + 1
+    dense = nx.complete_graph(n)
+    dense.remove_edges_from(list(dense.edges())[: n // 2])
+    assert api.resolve_method("auto", as_network(dense)) == "exact"
+    assert api.resolve_method("auto", as_network(nx.cycle_graph(n))) == "cpsat"
+    big = nx.complete_graph(exact.EXACT_MAX_NODES + 1)
+    assert api.resolve_method("auto", as_network(big)) == "cpsat"
+
+
 def test_graph_over_the_exact_limit_names_the_alternative():
     """A graph above EXACT_MAX_NODES is refused by the exact method with the limit and
     method="cpsat" / --method cpsat named."""

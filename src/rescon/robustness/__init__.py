@@ -19,6 +19,7 @@ _LAZY = {
     "CheckResult": "rescon.robustness.results",
     "Figure": "rescon.robustness.results",
     "RobustnessReport": "rescon.robustness.results",
+    "AUTO_EXACT_DENSITY": "rescon.robustness.api",
     "AUTO_EXACT_MAX_NODES": "rescon.robustness.api",
     "METHODS": "rescon.robustness.api",
     "is_robust": "rescon.robustness.api",

@@ -15,8 +15,11 @@ Methods
     :mod:`rescon.robustness.heuristic`: fast violating pairs (upper bounds), no proofs.
 ``"auto"`` (default)
     ``"exact"`` when ``n <= AUTO_EXACT_MAX_NODES`` (26: a check takes about a second
-    there), else ``"cpsat"``; if the CP-SAT backend cannot be imported, ``"exact"`` as long
-    as the graph is within ``EXACT_MAX_NODES``.
+    there), and up to ``EXACT_MAX_NODES`` (30) on dense graphs (mean in-degree at least
+    ``AUTO_EXACT_DENSITY`` (half) of ``n - 1``), where the integer programs are weak: on
+    G(28, 0.7) CP-SAT proved no figure in 60 s, the exact report takes about 20 s (n = 30:
+    about 90 s and 1.2 GiB); else ``"cpsat"``. If the CP-SAT backend cannot be imported,
+    ``"exact"`` as long as the graph is within ``EXACT_MAX_NODES``.
 
 Conventions (SPEC §2): a :class:`~rescon.robustness.results.Figure` with ``value=None``
 and ``proven=True`` is *unbounded*; ``0`` is an r that does not reach 1; ``-1`` an F that
@@ -44,6 +47,7 @@ from rescon.robustness.notions import (
 from rescon.robustness.results import Certificate, CheckResult, Figure, RobustnessReport
 
 __all__ = [
+    "AUTO_EXACT_DENSITY",
     "AUTO_EXACT_MAX_NODES",
     "METHODS",
     "f_local",
@@ -58,8 +62,12 @@ __all__ = [
     "verify_certificate",
 ]
 
-#: Largest graph that ``method="auto"`` sends to the exact engine.
+#: Largest graph that ``method="auto"`` sends to the exact engine (dense ones: up to 30).
 AUTO_EXACT_MAX_NODES = 26
+
+#: Mean in-degree, as a fraction of ``n - 1``, from which ``method="auto"`` keeps the exact
+#: engine up to its limit (the CP-SAT models of dense graphs prove little).
+AUTO_EXACT_DENSITY = 0.5
 
 #: method name -> backend module (each has ``check`` and ``report``).
 METHODS: dict[str, str] = {
@@ -95,6 +103,8 @@ def resolve_method(method: str, net: Network) -> str:
     from rescon.robustness.exact import EXACT_MAX_NODES
 
     if net.n <= AUTO_EXACT_MAX_NODES:
+        return "exact"
+    if net.n <= EXACT_MAX_NODES and net.indices.size >= AUTO_EXACT_DENSITY * net.n * (net.n - 1):
         return "exact"
     try:
         importlib.import_module(METHODS["cpsat"])
