@@ -17,6 +17,17 @@ def _raising(exc):
     return fake
 
 
+def _ctrl_c_as_import_error() -> ImportError:
+    """What an extension module raises when Ctrl-C hits its initialisation."""
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as ki:
+            raise ImportError("initialization failed") from ki
+    except ImportError as err:
+        return err
+
+
 def test_missing_module_names_the_extra(monkeypatch):
     """The module itself (or its package) not installed: 'missing', with the extra."""
     err = ModuleNotFoundError("No module named 'ortools'", name="ortools")
@@ -37,13 +48,7 @@ def test_broken_install_says_what_failed(monkeypatch):
 
 def test_ctrl_c_during_the_import_is_an_interrupt(monkeypatch):
     """An extension module turning Ctrl-C into ImportError is still a Ctrl-C."""
-    try:
-        try:
-            raise KeyboardInterrupt
-        except KeyboardInterrupt as ki:
-            raise ImportError("initialization failed") from ki
-    except ImportError as err:
-        wrapped = err
+    wrapped = _ctrl_c_as_import_error()
     monkeypatch.setattr(importlib, "import_module", _raising(wrapped))
     with pytest.raises(KeyboardInterrupt):
         require("ortools.sat.python.cp_model", "solvers")
@@ -92,13 +97,7 @@ def test_ctrl_c_while_auto_looks_for_cpsat_is_an_interrupt(monkeypatch):
     from rescon.network import as_network
     from rescon.robustness import api
 
-    try:
-        try:
-            raise KeyboardInterrupt
-        except KeyboardInterrupt as ki:
-            raise ImportError("initialization failed") from ki
-    except ImportError as err:
-        wrapped = err
+    wrapped = _ctrl_c_as_import_error()
     monkeypatch.setattr(api.importlib, "import_module", _raising(wrapped))
     with pytest.raises(KeyboardInterrupt):
         api.resolve_method("auto", as_network(nx.path_graph(api.AUTO_EXACT_MAX_NODES + 1)))

@@ -180,20 +180,11 @@ def _read_init(path: str, match) -> dict:
     return out
 
 
-#: The keys --json always prints (issue #3); null when nothing was simulated.
-VERDICT_KEYS = (
-    "agreement",
-    "agreement_step",
-    "final_spread",
-    "safety_held",
-    "normal_min",
-    "normal_max",
-)
-
-
 def _not_simulated(message: str) -> dict:
     """The --json object of a worst-case run that simulated nothing: the verdict keys are
     null, so a script reading them finds them and can tell by ``simulated``."""
+    from rescon.consensus.result import VERDICT_KEYS
+
     return {
         **dict.fromkeys(VERDICT_KEYS),
         "simulated": False,

@@ -24,25 +24,14 @@ from rescon.consensus.engine import (
     _resolve_byzantine,
     _seed_sequence,
 )
+from rescon.consensus.result import VERDICT_KEYS
 from rescon.consensus.threat import local_counts
 from rescon.errors import GraphInputError, ThreatModelError
 from rescon.network import Network
 
 __all__ = ["draw_adversaries", "run_trials"]
 
-COLUMNS = (
-    "trial",
-    "adversary_color",
-    "n_adversaries",
-    "adversaries",
-    "agreement",
-    "agreement_step",
-    "final_spread",
-    "safety_held",
-    "normal_min",
-    "normal_max",
-    "steps_run",
-)
+COLUMNS = ("trial", "adversary_color", "n_adversaries", "adversaries", *VERDICT_KEYS, "steps_run")
 
 
 def draw_adversaries(

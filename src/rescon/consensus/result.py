@@ -30,6 +30,18 @@ def _num(v: Any) -> Any:
     return v
 
 
+#: The verdict fields of a run: ``rescon simulate --json`` always prints them (issue #3),
+#: and :func:`~rescon.consensus.run_trials` has a column for each.
+VERDICT_KEYS = (
+    "agreement",
+    "agreement_step",
+    "final_spread",
+    "safety_held",
+    "normal_min",
+    "normal_max",
+)
+
+
 def check_csv_labels(labels) -> None:
     """Refuse node labels that would make the CSV's header ambiguous: one printing as
     ``step`` (the step column) or two printing alike (the int 1 and the string "1")."""
