@@ -184,6 +184,7 @@ def _read_graphml(data: bytes, path: Path):
 
         def read_tree(self, tree):
             keys, defaults = self.find_graphml_keys(tree)
+            self.keys, self.key_defaults = keys, defaults  # for the declaration checks
             return [
                 self.make_graph(g, keys, defaults)
                 for g in tree.findall(f"{{{self.NS_GRAPHML}}}graph")
@@ -208,7 +209,7 @@ def _read_graphml(data: bytes, path: Path):
         )
     # a <key> <default> (for="node" or "all") is the value of every node without its own
     # <data> (GraphML spec); networkx only records the for="node" ones, in node_default
-    keys, key_defaults = reader.find_graphml_keys(root)
+    keys, key_defaults = reader.keys, reader.key_defaults
     node_defaults = {
         keys[k]["name"]: v for k, v in key_defaults.items() if keys[k]["for"] in ("node", "all")
     }
@@ -253,10 +254,12 @@ def _refuse_conflicts(decls: list[tuple[Any, dict]], path: Path) -> None:
                 f"{path}: the node ids {j!r} and {i!r} would be one node; use distinct labels"
             )
         for name in before.keys() & data.keys():
-            if before[name] != data[name]:
+            a, b = before[name], data[name]
+            both_nan = isinstance(a, float) and isinstance(b, float) and a != a and b != b
+            if a != b and not both_nan:
                 raise GraphInputError(
                     f"{path}: node {i!r} is declared twice with different {name!r} values "
-                    f"({before[name]!r} and {data[name]!r})"
+                    f"({a!r} and {b!r})"
                 )
         before.update(data)
 
