@@ -285,7 +285,7 @@ def run(args) -> int:
     else:
         adversaries = _adversary_labels(args.adversaries, net, match)
         init = _read_init(args.init, match) if args.init else None
-        attack = args.attack if args.attack is not None else "constant:value=1000"
+        attack = args.attack  # None: simulate's own default (constant:value=1000)
         allow = args.allow_any_adversaries
 
     result = simulate(
