@@ -75,15 +75,33 @@ def test_auto_uses_exact_on_small_graphs():
 
 def test_auto_keeps_the_exact_engine_on_dense_graphs_up_to_its_limit():
     """Past AUTO_EXACT_MAX_NODES, 'auto' stays exact on dense graphs (mean in-degree at least
-    AUTO_EXACT_DENSITY of n - 1) up to EXACT_MAX_NODES, and takes CP-SAT on sparse ones and
-    past the limit."""
+    AUTO_EXACT_DENSITY of n - 1) up to EXACT_MAX_NODES and takes the MILP backend on them
+    past the limit; sparse graphs go to CP-SAT."""
     n = api.AUTO_EXACT_MAX_NODES + 1
     dense = nx.complete_graph(n)
     dense.remove_edges_from(list(dense.edges())[: n // 2])
     assert api.resolve_method("auto", as_network(dense)) == "exact"
     assert api.resolve_method("auto", as_network(nx.cycle_graph(n))) == "cpsat"
     big = nx.complete_graph(exact.EXACT_MAX_NODES + 1)
-    assert api.resolve_method("auto", as_network(big)) == "cpsat"
+    assert api.resolve_method("auto", as_network(big)) == "milp"
+    sparse_big = nx.cycle_graph(exact.EXACT_MAX_NODES + 1)
+    assert api.resolve_method("auto", as_network(sparse_big)) == "cpsat"
+
+
+def test_density_threshold_is_the_mean_in_degree():
+    """is_dense compares the mean in-degree with AUTO_EXACT_DENSITY * (n - 1), on directed
+    graphs with in-degrees: exactly at the threshold counts as dense, one edge less not."""
+    n = 40
+    need = int(np.ceil(api.AUTO_EXACT_DENSITY * n * (n - 1)))  # in-edges in total
+    D = nx.DiGraph()
+    D.add_nodes_from(range(n))
+    pairs = [(u, v) for u in range(n) for v in range(n) if u != v]
+    D.add_edges_from(pairs[:need])
+    assert api.is_dense(as_network(D))
+    D.remove_edge(*pairs[need - 1])
+    assert not api.is_dense(as_network(D))
+    assert api.resolve_method("auto", as_network(D)) == "cpsat"
+    assert not api.is_dense(as_network(nx.empty_graph(1)))
 
 
 def test_graph_over_the_exact_limit_names_the_alternative():

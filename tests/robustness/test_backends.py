@@ -116,6 +116,18 @@ def test_cpsat_report_equals_exact_up_to_16_nodes(seed):
         _assert_report_matches(G, milp.report(net), ex)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_cpsat_classic_r_on_dense_graphs_equals_exact(seed):
+    """Dense graphs (api.is_dense) get their own CP-SAT classic-r linearization; the
+    figure still equals the exact engine's, directed or not."""
+    G = nx.gnp_random_graph(14 + seed, 0.75, seed=seed, directed=seed == 1)
+    net = as_network(G)
+    assert api.is_dense(net)
+    got = cpsat.figure(net, "classic_r")
+    want = exact.report(net).classic_r
+    assert got.proven and got.value == want.value
+
+
 notion_params = st.tuples(st.sampled_from(list(Notion)), st.integers(1, 6), st.integers(1, 6))
 
 

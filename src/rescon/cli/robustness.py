@@ -74,7 +74,7 @@ def register(subparsers) -> None:
         "--method",
         choices=METHODS,
         default="auto",
-        help="backend (default: auto = exact up to 26 nodes, 30 if dense, else CP-SAT)",
+        help="backend (default: auto = exact up to 26 nodes, 30 if dense; past that MILP if dense, else CP-SAT)",
     )
     p.add_argument(
         "--time-limit",

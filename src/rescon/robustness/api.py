@@ -18,8 +18,13 @@ Methods
     there), and up to ``EXACT_MAX_NODES`` (30) on dense graphs (mean in-degree at least
     ``AUTO_EXACT_DENSITY`` (half) of ``n - 1``), where the integer programs are weak: on
     G(28, 0.7) CP-SAT proved no figure in 60 s, the exact report takes about 20 s (n = 30:
-    about 90 s and 1.2 GiB); else ``"cpsat"``. If the CP-SAT backend cannot be imported,
-    ``"exact"`` as long as the graph is within ``EXACT_MAX_NODES``.
+    about 90 s and 1.2 GiB). Past that, ``"milp"`` on dense graphs, whose LP relaxation
+    bites where CP-SAT's clause learning stalls (60 s reports, 3 colors: G(32, 0.7) and
+    G(40, 0.7) classic max r proven by HiGHS, left open by CP-SAT; G(50, 0.7) and G(80, 0.5)
+    lower bounds 17 and 16 against 13), and ``"cpsat"`` on the others, where it is several
+    times faster (G(40, 0.3): 1.5 s against 6.6 s; random 10-regular n = 100: about 2.5 s).
+    If the CP-SAT backend cannot be imported, ``"exact"`` as long as the graph is within
+    ``EXACT_MAX_NODES``.
 
 Conventions (SPEC §2): a :class:`~rescon.robustness.results.Figure` with ``value=None``
 and ``proven=True`` is *unbounded*; ``0`` is an r that does not reach 1; ``-1`` an F that
@@ -53,6 +58,7 @@ __all__ = [
     "f_local",
     "f_total",
     "get_backend",
+    "is_dense",
     "is_monochromatic_robust",
     "is_robust",
     "max_r",
@@ -66,8 +72,16 @@ __all__ = [
 AUTO_EXACT_MAX_NODES = 26
 
 #: Mean in-degree, as a fraction of ``n - 1``, from which ``method="auto"`` keeps the exact
-#: engine up to its limit (the CP-SAT models of dense graphs prove little).
+#: engine up to its limit and takes the MILP backend past it (the CP-SAT models of dense
+#: graphs prove little).
 AUTO_EXACT_DENSITY = 0.5
+
+
+def is_dense(net: Network) -> bool:
+    """Mean in-degree at least ``AUTO_EXACT_DENSITY`` of ``n - 1`` (how ``"auto"`` and the
+    CP-SAT backend tell dense graphs apart)."""
+    return net.n > 1 and net.indices.size >= AUTO_EXACT_DENSITY * net.n * (net.n - 1)
+
 
 #: method name -> backend module (each has ``check`` and ``report``).
 METHODS: dict[str, str] = {
@@ -104,8 +118,11 @@ def resolve_method(method: str, net: Network) -> str:
 
     if net.n <= AUTO_EXACT_MAX_NODES:
         return "exact"
-    if net.n <= EXACT_MAX_NODES and net.indices.size >= AUTO_EXACT_DENSITY * net.n * (net.n - 1):
+    dense = is_dense(net)
+    if net.n <= EXACT_MAX_NODES and dense:
         return "exact"
+    if dense:
+        return "milp"
     try:
         importlib.import_module(METHODS["cpsat"])
     except ImportError as exc:

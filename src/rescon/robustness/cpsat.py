@@ -30,10 +30,11 @@ from rescon._interrupt import solve_cpsat
 from rescon.errors import SolverError, require
 from rescon.network import Network
 from rescon.robustness import _ip_common as ipc
+from rescon.robustness.api import is_dense
 from rescon.robustness.notions import Notion
 from rescon.robustness.results import CheckResult, RobustnessReport
 
-__all__ = ["NUM_WORKERS", "check", "decide", "figure", "report"]
+__all__ = ["DENSE_CLASSIC_LINEARIZATION", "NUM_WORKERS", "check", "decide", "figure", "report"]
 
 #: CP-SAT search workers. Most decisions here end in an infeasibility proof, where one
 #: sequential worker beat two on the 2-core machine this was tuned on (random 10-regular
@@ -50,6 +51,12 @@ NUM_WORKERS = 1
 #: level 2; circulant n = 80, offsets 1..4, proof of (3, 3): open after 15 s at levels 0
 #: and 1, 3.8 s at level 2).
 LINEARIZATION = {Notion.CLASSIC_R: 0, Notion.COLORED_RS: 2}
+
+#: ``linearization_level`` of the classic-r model on dense graphs (:func:`~rescon.robustness.
+#: api.is_dense`), where the LP does bite: proof of classic max r, one worker, 60 s limit,
+#: G(40, 0.7): 23 s at level 2, open at levels 0 and 1; G(40, 0.5): 21 s at level 2, 43 s at
+#: level 0.
+DENSE_CLASSIC_LINEARIZATION = 2
 
 #: Notions whose models CP-SAT solves faster without its presolve (one worker, level-0
 #: linearization): classic r proofs of 4-robustness took 6.8 s instead of 11 s on a random
@@ -98,7 +105,9 @@ def _solve(
             model.AddHint(v[m.y[i]], bool(B[i]))
     solver = cp.CpSolver()
     solver.parameters.num_workers = NUM_WORKERS
-    if notion in LINEARIZATION:
+    if notion is Notion.CLASSIC_R and is_dense(gd.net):
+        solver.parameters.linearization_level = DENSE_CLASSIC_LINEARIZATION
+    elif notion in LINEARIZATION:
         solver.parameters.linearization_level = LINEARIZATION[notion]
     if notion in NO_PRESOLVE:
         solver.parameters.cp_model_presolve = False
