@@ -710,3 +710,94 @@ def test_max_s_backends_bound_the_exact_value(method, colored, G, r):
         assert true <= got.upper
         notion = "colored_rs" if colored else "classic_rs"
         assert api.verify_certificate(G, got.certificate, notion, r, got.upper + 1)
+
+
+class _SpentAfter:
+    """A clock whose time runs out after ``calls`` decisions (no real waiting)."""
+
+    def __init__(self, calls: int) -> None:
+        from rescon.robustness._ip_common import Clock
+
+        self._clock = Clock(100.0)
+        self.calls, self.budget = 0, calls
+
+    def left(self):
+        return 100.0 if self.calls < self.budget else 0.0
+
+    def share(self, k=1):
+        return self.left() / max(1, k)
+
+    def expired(self):
+        return self.left() <= 0.0
+
+    def elapsed(self):
+        return 0.0
+
+    def at(self, fraction):
+        return self._clock.at(fraction)
+
+
+def _truthful_holds(net, clock, asked):
+    """A decision oracle: "holds" where the exact engine says so, else undecided."""
+    from rescon.robustness._ip_common import HOLDS, UNKNOWN
+
+    def decide(notion, r, s, seconds, hint):
+        clock.calls += 1
+        asked.append((notion, r, s))
+        return (HOLDS if exact.check(net, notion, r, s).holds else UNKNOWN), None
+
+    return decide
+
+
+def test_colored_F_total_unbounded_is_asked_first_and_survives_a_spent_clock():
+    """The reports decide (n+1, n+1)-robustness with coloring before anything else: when
+    the time then runs out, an unbounded colored F_total is still proven (it used to be
+    reached last and left as "at least ..."). One color, or a pair that already bounds the
+    figure, skips the question."""
+    from rescon.robustness import _ip_common as ipc
+
+    G = nx.complete_graph(6)
+    nx.set_node_attributes(G, {v: v for v in G}, "color")  # six colors: unbounded
+    net = as_network(G)
+    clock, asked = _SpentAfter(1), []
+    rep = ipc.build_report(
+        net,
+        method="test",
+        decide=_truthful_holds(net, clock, asked),
+        pairs=[],
+        clock=clock,
+        progress=False,
+    )
+    assert asked == [(Notion.COLORED_RS, 7, 7)]
+    assert rep.colored_F_total.proven and rep.colored_F_total.value is None
+    assert not rep.classic_r.proven  # the spent clock left the rest open
+
+    plain = as_network(nx.complete_graph(6))  # one color: classic, bounded
+    clock, asked = _SpentAfter(1), []
+    ipc.build_report(
+        plain,
+        method="test",
+        decide=_truthful_holds(plain, clock, asked),
+        pairs=[],
+        clock=clock,
+        progress=False,
+    )
+    assert Notion.COLORED_RS not in {a[0] for a in asked}
+
+    C = nx.cycle_graph(8)
+    nx.set_node_attributes(C, {v: v % 2 for v in C}, "color")
+    cnet = as_network(C)
+    gd = ipc.GraphData.of(cnet)
+    A = np.zeros(8, dtype=bool)
+    A[:4] = True
+    assert ipc.first_failure(gd, (A, ~A), "colored_F") < ipc.INF
+    clock, asked = _SpentAfter(1), []
+    ipc.build_report(
+        cnet,
+        method="test",
+        decide=_truthful_holds(cnet, clock, asked),
+        pairs=[(A, ~A)],
+        clock=clock,
+        progress=False,
+    )
+    assert (Notion.COLORED_RS, 9, 9) not in asked

@@ -953,6 +953,7 @@ def build_report(
         return done(**single_node_figures())
     pool = PairPool(gd, pairs)
     common: dict[str, Any] = dict(clock=clock, method=method, progress=progress)
+    colored_F_unbounded = _probe_colored_top(gd, decide, pool, clock, method, progress)
 
     # ---- classic max r (finite for n >= 2: any two singletons break r = n)
     lo_r = cheap_lower_r(gd)
@@ -1020,7 +1021,7 @@ def build_report(
         "colored_F",
         decide,
         pool,
-        lo=max(classic_F_total.lower, colored_F_local.lower),
+        lo=n if colored_F_unbounded else max(classic_F_total.lower, colored_F_local.lower),
         top=n,
         steps_left=1,
         **common,
@@ -1035,6 +1036,34 @@ def build_report(
         colored_F_local=colored_F_local,
         monochromatic_robust=mono,
     )
+
+
+def _probe_colored_top(
+    gd: GraphData,
+    decide: Decide | None,
+    pool: PairPool,
+    clock: Clock,
+    method: str,
+    progress: bool,
+) -> bool:
+    """True when a quick decision proves (n+1, n+1)-robustness with coloring (colored
+    F_total unbounded); a pair it finds goes to the pool.
+
+    Only the color clauses act there, so the model is small and usually quick (G(34, 0.6),
+    3 colors: 0.4 s), while the report reaches colored F_total last: on dense graphs the
+    time limit used to run out first, leaving "at least 5" where the figure is unbounded.
+    With one color the notion is the classic one, bounded for n >= 2, so nothing is asked.
+    """
+    if decide is None or gd.n_colors < 2 or pool.best("colored_F")[0] < INF:
+        return False  # no solver, the classic notion, or a known pair bounds the figure
+    left = clock.left()
+    seconds = PROBE_SECONDS if left is None else min(PROBE_SECONDS, left / 8)
+    status, pair = decide(Notion.COLORED_RS, gd.n + 1, gd.n + 1, seconds, None)
+    say(progress, method, f"colored_F unbounded? {status}")
+    if status == VIOLATED:
+        assert pair is not None
+        pool.add(pair)
+    return status == HOLDS
 
 
 def _half(fig: Figure) -> Figure:
