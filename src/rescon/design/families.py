@@ -12,7 +12,7 @@ name                      graph
 ``knn_ring``              n points on a circle (evenly spaced, or uniformly random with
                           ``jitter=True``), each joined to its k nearest by arc length
 ``random_geometric``      unit-square random geometric graph; ``radius`` or a target
-                          ``avg_degree`` (radius from n·π·ρ², boundary ignored)
+                          ``avg_degree`` (radius from (n - 1)·π·ρ², boundary ignored)
 ``erdos_renyi``           G(n, p); ``p`` or ``avg_degree`` (p = avg_degree / (n - 1))
 ``barabasi_albert``       preferential attachment, ``m`` edges per new node
 ========================= ==================================================================
