@@ -15,7 +15,7 @@ __all__ = ["color_lists", "colored_graphs", "edge_density_graphs"]
 
 
 @st.composite
-def color_lists(draw, n: int, *, min_colors: int = 1, max_colors: int = 4) -> list[int]:
+def color_lists(draw, n: int, *, min_colors: int = 1, max_colors: int = 6) -> list[int]:
     """A list of ``n`` color ids drawn from ``range(c)`` for ``c`` in [min_colors, max_colors]."""
     c = draw(st.integers(min_colors, max_colors))
     return draw(st.lists(st.integers(0, c - 1), min_size=n, max_size=n))
@@ -29,7 +29,7 @@ def colored_graphs(
     max_nodes: int = 9,
     directed: bool | None = None,
     min_colors: int = 1,
-    max_colors: int = 4,
+    max_colors: int = 6,
     labels: str = "int",
 ) -> nx.Graph:
     """A random colored graph.
@@ -41,7 +41,8 @@ def colored_graphs(
     directed : bool or None
         ``None`` draws both kinds.
     min_colors, max_colors : int
-        Range of the number of color *ids* available (not all need to be used).
+        Range of the number of color *ids* available (not all need to be used); the
+        default reaches 5 and 6, where mono-chromatic robustness becomes possible.
     labels : {"int", "str"}
         ``"str"`` relabels node ``i`` to ``"v{i}"`` (checks that labels survive).
 
