@@ -18,11 +18,12 @@ Methods
     there), and up to ``EXACT_MAX_NODES`` (30) on dense graphs (mean in-degree at least
     ``AUTO_EXACT_DENSITY`` (half) of ``n - 1``), where the integer programs are weak: on
     G(28, 0.7) CP-SAT proved no figure in 60 s, the exact report takes about 20 s (n = 30:
-    about 90 s and 1.2 GiB). Past that, ``"milp"`` on dense graphs, whose LP relaxation
-    bites where CP-SAT's clause learning stalls (60 s reports, 3 colors: G(32, 0.7) and
-    G(40, 0.7) classic max r proven by HiGHS, left open by CP-SAT; G(50, 0.7) and G(80, 0.5)
-    lower bounds 17 and 16 against 13), and ``"cpsat"`` on the others, where it is several
-    times faster (G(40, 0.3): 1.5 s against 6.6 s; random 10-regular n = 100: about 2.5 s).
+    about 90 s and 1.2 GiB). Past that, ``"milp"`` on dense graphs, where the LP
+    relaxation does the work (classic max r of G(40, 0.7): HiGHS 10 s, CP-SAT 21 s even at
+    its dense-graph linearization level; 60 s reports, 3 colors: classic F_total bounds
+    [8, 9] against [6, 10], and at G(80, 0.5) classic max r >= 16 against >= 13), and
+    ``"cpsat"`` on the others, where it is several times faster (G(40, 0.3): 1.5 s against
+    6.6 s; random 10-regular n = 100: about 2.5 s).
     If the CP-SAT backend cannot be imported, ``"exact"`` as long as the graph is within
     ``EXACT_MAX_NODES``.
 
