@@ -1,0 +1,106 @@
+"""The aggregated views on hand-made result frames (no sweep needed): counts, means,
+standard errors, signs, filters and binning."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from rescon.experiments import views
+
+
+def _frame():
+    # two colored graphs (g1, g2), each with tasks at F = 1, 2 and both algorithms
+    rows = []
+    for ck, fig in (("g1", 2.0), ("g2", 4.0)):
+        for F in (1, 2):
+            for alg, agree in (("wmsr", F == 1), ("rcpc", True)):
+                rows.append(
+                    {
+                        "coloring_key": ck,
+                        "graph_key": ck,
+                        "F": F,
+                        "algorithm": alg,
+                        "colors": 3,
+                        "strategy": "random",
+                        "colored_F_total": fig,
+                        "agreement": agree,
+                    }
+                )
+    df = pd.DataFrame(rows)
+    df["colored_F_total"] = df["colored_F_total"].astype("Float64")
+    df["agreement"] = df["agreement"].astype("boolean")
+    return df
+
+
+def test_figure_per_point_counts_each_colored_graph_once_at_every_point():
+    """A figure aggregated per F (and per algorithm) counts each colored graph once at
+    every point, not once overall: no point loses its graphs."""
+    t = views.aggregate(_frame(), "F", "colored_F_total", "algorithm")
+    assert len(t) == 4
+    assert (t["count"] == 2).all()
+    assert (t["colored_F_total"] == 3.0).all()
+    assert t.attrs["counts"] == "colored graphs"
+
+
+def test_rate_counts_every_run():
+    """agreement_rate counts runs (tasks), not colored graphs."""
+    t = views.aggregate(_frame(), "F", "agreement_rate", "algorithm").set_index(["algorithm", "F"])
+    assert t.loc[("wmsr", 1), "agreement_rate"] == 1.0
+    assert t.loc[("wmsr", 2), "agreement_rate"] == 0.0
+    assert (t["count"] == 2).all()
+
+
+def test_sem_is_the_standard_error():
+    """The _sem column is the standard error of the mean (0 only for one value)."""
+    df = _frame()
+    t = views.aggregate(df, "algorithm", "colored_F_total")
+    # per algorithm: the two graphs' figures 2 and 4 (each graph once) -> sem = 1
+    assert (t["count"] == 2).all()
+    assert t["colored_F_total_sem"].tolist() == pytest.approx([1.0, 1.0])
+
+
+def test_design_gain_counts_each_graph_once():
+    """design_gain pairs one designed and one random coloring per graph: each graph once,
+    however many tasks (F, algorithm) each colored graph had."""
+    base = _frame()
+    des = base.copy()
+    des["strategy"] = "designed"
+    des["coloring_key"] = des["coloring_key"] + "-d"
+    des["colored_F_total"] = des["colored_F_total"] + 1
+    t = views.design_gain(pd.concat([base, des], ignore_index=True))
+    assert t["count"].tolist() == [2]
+    assert t["gain"].tolist() == [1.0]
+
+
+def test_design_gain_keeps_the_sign_of_a_loss():
+    """A designed coloring worse than the random one shows a negative gain."""
+    base = _frame()
+    des = base.copy()
+    des["strategy"] = "designed"
+    des["coloring_key"] = des["coloring_key"] + "-d"
+    des["colored_F_total"] = des["colored_F_total"] - 1
+    t = views.design_gain(pd.concat([base, des], ignore_index=True))
+    assert t["gain"].tolist() == [-1.0]
+
+
+def test_filters_on_several_keys_keep_only_rows_matching_all():
+    """Filters on different columns are ANDed."""
+    f = views.filter_results(_frame(), ["F=1", "algorithm=wmsr"])
+    assert len(f) == 2
+    assert set(f["F"]) == {1} and set(f["algorithm"]) == {"wmsr"}
+    assert len(views.filter_results(_frame(), {"agreement": "false"})) == 2
+
+
+def test_few_distinct_x_values_are_kept_not_binned():
+    """An x with at most 30 distinct values (F = 0..5, a grid axis) is reported at those
+    values, not cut into bins reported at bin centres."""
+    df = pd.DataFrame(
+        {
+            "F": [0, 1, 2, 3, 4, 5] * 2,
+            "agreement": pd.array([True, False] * 6, dtype="boolean"),
+        }
+    )
+    t = views.aggregate(df, "F", "agreement_rate")
+    assert t["F"].tolist() == [0, 1, 2, 3, 4, 5]
+    assert (t["count"] == 2).all()
