@@ -22,16 +22,8 @@ from rescon.errors import GraphInputError, MissingDependencyError
 from rescon.network import as_network
 from rescon.robustness import api, cpsat, exact, heuristic, milp
 from rescon.robustness.notions import Notion
+from rescon.robustness.results import FIGURES as FIGS
 
-FIGS = (
-    "classic_r",
-    "classic_s",
-    "classic_F_total",
-    "classic_F_local",
-    "colored_r",
-    "colored_F_total",
-    "colored_F_local",
-)
 FIG_NOTION = {
     "classic_r": lambda v: (Notion.CLASSIC_R, v + 1, 1),
     "classic_F_local": None,

@@ -23,16 +23,7 @@ from hypothesis import strategies as st
 from rescon.network import as_network
 from rescon.robustness import exact
 from rescon.robustness.api import is_robust, max_s, robustness_report
-
-FIGURES = (
-    "classic_r",
-    "classic_s",
-    "classic_F_total",
-    "classic_F_local",
-    "colored_r",
-    "colored_F_total",
-    "colored_F_local",
-)
+from rescon.robustness.results import FIGURES
 
 SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

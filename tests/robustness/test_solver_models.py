@@ -20,16 +20,7 @@ from rescon.network import as_network
 from rescon.robustness import _ip_common as ipc
 from rescon.robustness import cpsat, exact, heuristic, milp
 from rescon.robustness.notions import Notion
-
-FIGS = (
-    "classic_r",
-    "classic_s",
-    "classic_F_total",
-    "classic_F_local",
-    "colored_r",
-    "colored_F_total",
-    "colored_F_local",
-)
+from rescon.robustness.results import FIGURES as FIGS
 
 
 def _all_params(n):

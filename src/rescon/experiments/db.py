@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from rescon.errors import ResconError
+from rescon.robustness.results import FIGURES
 
 __all__ = [
     "COLUMNS",
@@ -56,15 +57,7 @@ FORMAT = "rescon-sweep"
 SCHEMA_VERSION = 2
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 
-_FIGURES = (
-    "classic_r",
-    "classic_s",
-    "classic_F_total",
-    "classic_F_local",
-    "colored_r",
-    "colored_F_total",
-    "colored_F_local",
-)
+_FIGURES = FIGURES
 
 #: ``(name, SQL type)`` of every column of ``tasks``, in order.
 COLUMNS: tuple[tuple[str, str], ...] = (

@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from rescon.errors import GraphInputError, require
+from rescon.robustness.results import FIGURES
 
 __all__ = [
     "agreement_vs_F",
@@ -48,15 +49,7 @@ __all__ = [
 MAX_BINS = 1000
 
 _BOOL = ("coloring_proven", "mono", "figures_proven", "agreement", "safety_held")
-_FIGS = (
-    "classic_r",
-    "classic_s",
-    "classic_F_total",
-    "classic_F_local",
-    "colored_r",
-    "colored_F_total",
-    "colored_F_local",
-)
+_FIGS = FIGURES
 #: the robustness figures' columns
 FIGURE_COLUMNS = _FIGS
 _COLORED_F = ("colored_F_total", "colored_F_local")

@@ -15,6 +15,7 @@ from typing import Any
 from rescon.robustness.notions import Notion
 
 __all__ = [
+    "FIGURES",
     "SINGLE_NODE_NOTE",
     "Certificate",
     "CheckResult",
@@ -163,6 +164,19 @@ class Figure:
         if self.certificate is not None:
             d["certificate"] = self.certificate.to_dict()
         return d
+
+
+#: The figure attributes of a :class:`RobustnessReport`, classic first (also the figure
+#: columns of the sweep database).
+FIGURES = (
+    "classic_r",
+    "classic_s",
+    "classic_F_total",
+    "classic_F_local",
+    "colored_r",
+    "colored_F_total",
+    "colored_F_local",
+)
 
 
 @dataclass(frozen=True)
