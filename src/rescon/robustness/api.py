@@ -19,7 +19,7 @@ Methods
     ``AUTO_EXACT_DENSITY`` (half) of ``n - 1``), where the integer programs are weak: on
     G(28, 0.7) CP-SAT proved no figure in 60 s, the exact report takes about 20 s (n = 30:
     about 90 s and 1.2 GiB). Past that, ``"milp"`` on dense graphs, where the LP
-    relaxation does the work (classic max r of G(40, 0.7): HiGHS 10 s, CP-SAT 21 s even at
+    relaxation does the work (classic max r of G(40, 0.7): HiGHS 6-10 s, CP-SAT 18-21 s at
     its dense-graph linearization level; 60 s reports, 3 colors: classic F_total bounds
     [8, 9] against [6, 10], and at G(80, 0.5) classic max r >= 16 against >= 13), and
     ``"cpsat"`` on the others, where it is several times faster (G(40, 0.3): 1.5 s against
