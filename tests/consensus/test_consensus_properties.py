@@ -298,7 +298,8 @@ def test_wmsr_one_color_fallback_past_the_exact_size_uses_a_colored_pair(monkeyp
     """Past the exact pass's size the one-color W-MSR search takes a pair violating
     (F+1, F+1) with coloring; its classic valid nodes share one color, so the attack it
     builds blocks W-MSR inside the one-color threat model (forced here on 7 nodes, F = 2,
-    where engine certificates needing two colors occur)."""
+    where engine certificates needing two colors occur; a method other than the exact one,
+    which would run the exact pass at any size it allows)."""
     from rescon.consensus import worst_case as W
     from rescon.robustness import api
 
@@ -318,7 +319,7 @@ def test_wmsr_one_color_fallback_past_the_exact_size_uses_a_colored_pair(monkeyp
         G = nx.gnp_random_graph(7, 0.7, seed=300 + trial)
         nx.set_node_attributes(G, {v: int(rng.integers(2)) for v in G}, "color")
         before = len(found)
-        wc = worst_case_attack(G, 2, algorithm="wmsr", method="exact")
+        wc = worst_case_attack(G, 2, algorithm="wmsr", method="cpsat")
         if len(found) == before or found[-1] is None:
             continue
         used += 1
@@ -326,3 +327,28 @@ def test_wmsr_one_color_fallback_past_the_exact_size_uses_a_colored_pair(monkeyp
         res = wc.simulate(G, steps=200, allow_any_adversaries=False)
         assert not res.agreement and res.safety_held
     assert used >= 3
+
+
+def test_wmsr_one_color_search_runs_the_exact_pass_wherever_the_method_is_exact(monkeypatch):
+    """Past AUTO_EXACT_MAX_NODES, a method resolving to the exact engine (method="exact",
+    or "auto" on a dense graph up to 30 nodes) still gets the exact one-color pass, which
+    finds a one-color blocking pair whenever one exists."""
+    from rescon.consensus import worst_case as W
+    from rescon.robustness import api, exact
+
+    monkeypatch.setattr(api, "AUTO_EXACT_MAX_NODES", 3)
+    calls = []
+    real = exact.one_color_classic_pair
+
+    def spy(*args):
+        calls.append(args)
+        return real(*args)
+
+    monkeypatch.setattr(exact, "one_color_classic_pair", spy)
+    dense = as_network(nx.gnp_random_graph(7, 0.9, seed=1))
+    assert api.is_dense(dense)
+    for method in ("exact", "auto"):
+        W._one_color_wmsr_pair(dense, 3, method, None)
+    assert len(calls) == 2
+    W._one_color_wmsr_pair(dense, 3, "cpsat", None)
+    assert len(calls) == 2

@@ -145,10 +145,11 @@ def _one_color_wmsr_pair(
     net: Network, r: int, method: str, time_limit: float | None
 ) -> tuple[set[int], set[int]] | None:
     """A pair blocking W-MSR with adversaries of one color (classic (r, r) violated, valid
-    nodes of one color), or None if none was found (proven none up to the exact size)."""
-    from rescon.robustness.api import AUTO_EXACT_MAX_NODES, is_robust
+    nodes of one color), or None if none was found (proven none where the exact pass ran:
+    up to AUTO_EXACT_MAX_NODES, and wherever ``method`` resolves to the exact engine)."""
+    from rescon.robustness.api import AUTO_EXACT_MAX_NODES, is_robust, resolve_method
 
-    if net.n <= AUTO_EXACT_MAX_NODES:
+    if net.n <= AUTO_EXACT_MAX_NODES or resolve_method(method, net) == "exact":
         from rescon.robustness.exact import one_color_classic_pair
 
         pair = one_color_classic_pair(net, r, r)
