@@ -17,7 +17,9 @@ For W-MSR the same holds with a pair violating classic ``(F+1, F+1)``-robustness
 adversaries), which :attr:`WorstCase.one_color` reports. A pair whose adversaries share one
 color is preferred, since that attack also fits the paper's threat model: when the engine's
 classic pair needs several colors, one with one color is searched for, exactly up to
-:data:`~rescon.robustness.api.AUTO_EXACT_MAX_NODES` nodes; on larger graphs through a pair
+:data:`~rescon.robustness.api.AUTO_EXACT_MAX_NODES` nodes and wherever ``method`` resolves
+to the exact engine (``"exact"``, or ``"auto"`` on dense graphs up to 30 nodes); on larger
+graphs through a pair
 violating ``(F+1, F+1)``-robustness *with coloring* (its classic valid nodes are among its
 valid nodes, hence of one color), which may miss some.
 
