@@ -18,6 +18,7 @@ from rescon.experiments.config import parse_config
 from rescon.experiments.sweep import plan_jobs, run_sweep
 from rescon.experiments.tasks import build_graph, derive_seed, run_job
 from rescon.network import as_network
+from rescon.robustness.results import FIGURES
 
 BASE = textwrap.dedent("""\
     name: small
@@ -228,15 +229,7 @@ def test_stored_figures_match_brute_force(small_db):
         assert len(set(coloring)) <= row.colors
         nx.set_node_attributes(g, dict(zip(list(g.nodes), coloring, strict=True)), "color")
         want = brute3n.brute_figures(brute3n.BruteGraph(g))
-        for name in (
-            "classic_r",
-            "classic_s",
-            "classic_F_total",
-            "classic_F_local",
-            "colored_r",
-            "colored_F_total",
-            "colored_F_local",
-        ):
+        for name in FIGURES:
             got = getattr(row, name)
             unbounded = bool(getattr(row, f"{name}_unbounded"))
             assert (None if unbounded else int(got)) == want[name], (name, row.task_key)
