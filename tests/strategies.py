@@ -1,7 +1,8 @@
-"""Hypothesis strategies for random colored graphs (shared by the test suites).
+"""Hypothesis strategies for random colored graphs, and fixed test graphs (shared by the
+test suites).
 
 ``colored_graphs()`` draws a networkx ``Graph`` or ``DiGraph`` on nodes ``0..n-1`` with a
-``color`` attribute on every node. Defaults: 1-9 nodes, directed or not, 1-4 colors.
+``color`` attribute on every node. Defaults: 1-9 nodes, directed or not, 1-6 colors.
 Import it as ``from graph_strategies import colored_graphs`` (registered by
 ``tests/conftest.py``) or ``from strategies import colored_graphs``.
 """
@@ -11,7 +12,7 @@ from __future__ import annotations
 import networkx as nx
 from hypothesis import strategies as st
 
-__all__ = ["color_lists", "colored_graphs", "edge_density_graphs"]
+__all__ = ["color_lists", "colored_graphs", "edge_density_graphs", "two_halves"]
 
 
 @st.composite
@@ -76,4 +77,14 @@ def edge_density_graphs(
     G = nx.gnp_random_graph(n, p, seed=seed, directed=directed)
     colors = draw(st.lists(st.integers(0, n_colors - 1), min_size=n, max_size=n))
     nx.set_node_attributes(G, dict(enumerate(colors)), "color")
+    return G
+
+
+def two_halves() -> nx.Graph:
+    """Two 6-regular halves of 30 nodes joined by a perfect matching: the halves break
+    r = 2 (one outside neighbour each), so max r = 1."""
+    H1 = nx.random_regular_graph(6, 30, seed=3)
+    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
+    G = nx.union(H1, H2)
+    G.add_edges_from((v, v + 30) for v in range(30))
     return G

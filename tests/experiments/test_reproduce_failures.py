@@ -137,17 +137,20 @@ def test_thm4_lower_bound_counted_mono_graphs_make_it_fail(tmp_path, monkeypatch
     assert not c.ok and not report.ok
 
 
-class _Failed:
-    """A simulation result that did not reach agreement (every other field as measured)."""
+class _Overridden:
+    """A simulation result with some fields replaced (every other field as measured)."""
 
-    def __init__(self, res):
+    def __init__(self, res, **fields):
         self._res = res
+        self.__dict__.update(fields)
 
     def __getattr__(self, name):
         return getattr(self._res, name)
 
-    agreement = False
-    agreement_step = None
+
+def _failed(res):
+    """``res`` as if it had not reached agreement."""
+    return _Overridden(res, agreement=False, agreement_step=None)
 
 
 @pytest.mark.parametrize("key", ["thm1a-sufficiency", "thm1b", "thm3"])
@@ -160,7 +163,7 @@ def test_rcpc_runs_that_do_not_agree_make_the_claim_fail(tmp_path, monkeypatch, 
     def fake(*a, **k):
         res = real(*a, **k)
         calls.append(1)
-        return _Failed(res) if len(calls) == 1 else res
+        return _failed(res) if len(calls) == 1 else res
 
     monkeypatch.setattr(rp, "_rcpc_run", fake)
     report = rp.reproduce(tmp_path, quick=True, progress=False, only=[key])
@@ -195,19 +198,11 @@ def test_fig6_wmsr_that_agrees_makes_the_claim_fail(tmp_path, monkeypatch):
 
     real = rc.simulate
 
-    class Agreed:
-        def __init__(self, res):
-            self._res = res
-
-        def __getattr__(self, name):
-            return getattr(self._res, name)
-
-        agreement = True
-        final_spread = 0.0
-
     def fake(net, *a, **k):
         res = real(net, *a, **k)
-        return Agreed(res) if k.get("algorithm") == "wmsr" else res
+        if k.get("algorithm") == "wmsr":
+            return _Overridden(res, agreement=True, final_spread=0.0)
+        return res
 
     monkeypatch.setattr(rc, "simulate", fake)
     report = rp.reproduce(tmp_path, quick=True, progress=False, only=["fig6-total"])

@@ -14,7 +14,7 @@ import networkx as nx
 import numpy as np
 import pytest
 from brute3n import BruteGraph, brute_violates_labels
-from graph_strategies import colored_graphs
+from graph_strategies import colored_graphs, two_halves
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -468,16 +468,6 @@ def test_fiedler_size_bound_on_the_complete_graph():
     assert fiedler_size_bound(dg, 1) == 0
 
 
-def two_halves():
-    """Two 6-regular halves of 30 nodes joined by a perfect matching: the halves break
-    r = 2 (one outside neighbour each), so max r = 1."""
-    H1 = nx.random_regular_graph(6, 30, seed=3)
-    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
-    G = nx.union(H1, H2)
-    G.add_edges_from((v, v + 30) for v in range(30))
-    return G
-
-
 def test_intensify_first_stops_at_the_first_better_pair():
     """With ``first=True`` the classic-r pair search returns one pair as soon as it beats
     the starting bound (here the weak pair ({v}, V - {v}), bound 7), and that pair really
@@ -729,16 +719,22 @@ class _SpentAfter:
         return self._clock.at(fraction)
 
 
-def _truthful_holds(net, clock, asked):
-    """A decision oracle: "holds" where the exact engine says so, else undecided."""
-    from rescon.robustness._ip_common import HOLDS, UNKNOWN
+def _spent_report(net, pairs=()):
+    """build_report on a clock spent after one decision, with an oracle answering "holds"
+    where the exact engine says so (else undecided): (report, the questions asked)."""
+    from rescon.robustness._ip_common import HOLDS, UNKNOWN, build_report
+
+    clock, asked = _SpentAfter(1), []
 
     def decide(notion, r, s, seconds, hint):
         clock.calls += 1
         asked.append((notion, r, s))
         return (HOLDS if exact.check(net, notion, r, s).holds else UNKNOWN), None
 
-    return decide
+    rep = build_report(
+        net, method="test", decide=decide, pairs=list(pairs), clock=clock, progress=False
+    )
+    return rep, asked
 
 
 def test_colored_F_total_unbounded_is_asked_first_and_survives_a_spent_clock():
@@ -750,30 +746,12 @@ def test_colored_F_total_unbounded_is_asked_first_and_survives_a_spent_clock():
 
     G = nx.complete_graph(6)
     nx.set_node_attributes(G, {v: v for v in G}, "color")  # six colors: unbounded
-    net = as_network(G)
-    clock, asked = _SpentAfter(1), []
-    rep = ipc.build_report(
-        net,
-        method="test",
-        decide=_truthful_holds(net, clock, asked),
-        pairs=[],
-        clock=clock,
-        progress=False,
-    )
+    rep, asked = _spent_report(as_network(G))
     assert asked == [(Notion.COLORED_RS, 7, 7)]
     assert rep.colored_F_total.proven and rep.colored_F_total.value is None
     assert not rep.classic_r.proven  # the spent clock left the rest open
 
-    plain = as_network(nx.complete_graph(6))  # one color: classic, bounded
-    clock, asked = _SpentAfter(1), []
-    ipc.build_report(
-        plain,
-        method="test",
-        decide=_truthful_holds(plain, clock, asked),
-        pairs=[],
-        clock=clock,
-        progress=False,
-    )
+    _, asked = _spent_report(as_network(nx.complete_graph(6)))  # one color: bounded
     assert Notion.COLORED_RS not in {a[0] for a in asked}
 
     C = nx.cycle_graph(8)
@@ -783,13 +761,5 @@ def test_colored_F_total_unbounded_is_asked_first_and_survives_a_spent_clock():
     A = np.zeros(8, dtype=bool)
     A[:4] = True
     assert ipc.first_failure(gd, (A, ~A), "colored_F") < ipc.INF
-    clock, asked = _SpentAfter(1), []
-    ipc.build_report(
-        cnet,
-        method="test",
-        decide=_truthful_holds(cnet, clock, asked),
-        pairs=[(A, ~A)],
-        clock=clock,
-        progress=False,
-    )
+    _, asked = _spent_report(cnet, [(A, ~A)])
     assert (Notion.COLORED_RS, 9, 9) not in asked

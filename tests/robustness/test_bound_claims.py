@@ -6,6 +6,7 @@ from __future__ import annotations
 import networkx as nx
 import numpy as np
 import pytest
+from graph_strategies import two_halves
 
 from rescon.network import as_network
 from rescon.robustness import _ip_common as ipc
@@ -61,12 +62,9 @@ def test_milp_time_limit_without_a_point_is_unknown(monkeypatch):
 
 
 def _two_halves():
-    """Two 6-regular halves of 30 nodes joined by a perfect matching, 3 colors: each half
-    is a set whose nodes see one node outside, so (2, 1) with coloring is violated."""
-    H1 = nx.random_regular_graph(6, 30, seed=3)
-    H2 = nx.relabel_nodes(nx.random_regular_graph(6, 30, seed=4), lambda v: v + 30)
-    G = nx.union(H1, H2)
-    G.add_edges_from((v, v + 30) for v in range(30))
+    """:func:`two_halves` with 3 colors: each half is a set whose nodes see one node
+    outside, so (2, 1) with coloring is violated."""
+    G = two_halves()
     nx.set_node_attributes(G, {v: v % 3 for v in G}, "color")
     return G
 

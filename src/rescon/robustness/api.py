@@ -119,11 +119,8 @@ def resolve_method(method: str, net: Network) -> str:
 
     if net.n <= AUTO_EXACT_MAX_NODES:
         return "exact"
-    dense = is_dense(net)
-    if net.n <= EXACT_MAX_NODES and dense:
-        return "exact"
-    if dense:
-        return "milp"
+    if is_dense(net):
+        return "exact" if net.n <= EXACT_MAX_NODES else "milp"
     try:
         importlib.import_module(METHODS["cpsat"])
     except ImportError as exc:
