@@ -1,7 +1,7 @@
 """The backends beyond exact reach (CP-SAT, MILP, heuristic) against the exact engine.
 
 Every backend must give the exact engine's figures on small graphs (directed and
-undirected, 1-4 colors), its certificates must violate the notion (re-checked by the plain
+undirected, 1-6 colors), its certificates must violate the notion (re-checked by the plain
 3^n brute force of ``tests/brute.py``), a time limit must leave *consistent* proven bounds
 (lower <= exact <= upper), and bad input must get a clear message.
 """

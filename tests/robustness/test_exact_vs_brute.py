@@ -1,6 +1,6 @@
 """The exact engine against the plain 3^n brute force of ``tests/brute.py``.
 
-Random colored graphs with n <= 9 nodes, directed and undirected, 1-4 colors; every
+Random colored graphs with n <= 9 nodes, directed and undirected, 1-6 colors; every
 notion, every derived figure, and every certificate re-checked by the brute force.
 """
 
