@@ -321,6 +321,9 @@ def test_bad_colors_unknown_node(tmp_path, capsys):
         (["--r", "2"], ("--r needs --check",)),
         (["--classic"], ("--classic needs --check",)),
         (["--time-limit", "0"], ("--time-limit must be > 0",)),
+        (["--plot", "p.png"], ("--plot needs --check",)),
+        (["--check", "mono", "--plot", "p.pnx"], ("--plot 'p.pnx'", "unknown figure format")),
+        (["--check", "mono", "--plot", EXAMPLE], ("--plot", "same file as the input FILE")),
     ],
 )
 def test_bad_parameters(capsys, argv, must):
@@ -491,3 +494,48 @@ def test_json_is_strict_for_non_finite_labels(tmp_path, capsys):
 
     data = json.loads(out, parse_constant=refuse)
     assert "inf" in json.dumps(data)
+
+
+# ---------------------------------------------------------------------------- --plot
+@pytest.fixture
+def drawn(monkeypatch):
+    """The keyword arguments of the CLI's draw_network call, recorded as it draws."""
+    from rescon.plotting import graphs
+
+    seen: dict = {}
+    real = graphs.draw_network
+
+    def spy(net, *a, **kw):
+        seen.update(kw)
+        return real(net, *a, **kw)
+
+    monkeypatch.setattr(graphs, "draw_network", spy)
+    return seen
+
+
+def test_plot_marks_the_violating_pair(tmp_path, capsys, drawn):
+    """--plot draws the checked network with the printed pair marked (S1 squares, S2
+    diamonds) and the verdict as title; the drawing gets exactly the printed certificate."""
+    png = tmp_path / "pair.png"
+    code, out, err = run_cli(
+        capsys, EXAMPLE, "--check", "rs", "--r", 3, "--s", 3, "--classic", "--json", "--plot", png
+    )
+    assert code == 1, err
+    cert = json.loads(out)["certificate"]
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert [list(drawn["certificate"].S1), list(drawn["certificate"].S2)] == [
+        cert["S1"],
+        cert["S2"],
+    ]
+    assert drawn["title"] == "example.graphml is not classic (3,3)-robust"
+
+
+def test_plot_of_a_check_that_holds_has_no_pair(tmp_path, capsys, drawn):
+    """A check that holds is drawn without a pair, titled with the verdict; exit 0."""
+    svg = tmp_path / "holds.svg"
+    code, _, err = run_cli(capsys, k5(tmp_path, 5), "--check", "mono", "--plot", svg)
+    assert code == 0, err
+    assert (
+        drawn["certificate"] is None and drawn["title"] == "k5_5.graphml is mono-chromatic robust"
+    )
+    assert b"<svg" in svg.read_bytes()

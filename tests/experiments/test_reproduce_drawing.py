@@ -45,6 +45,42 @@ def test_highlighted_edges_and_adversaries():
     assert list(widths) == [1.0, 3.0, 1.0, 1.0]
 
 
+def test_certificate_sides_drawn_as_squares_and_diamonds():
+    """A certificate puts S1's nodes in a square-marker collection and S2's in a diamond
+    one, each with its fills, and names both in the legend with their sizes; the other
+    nodes stay circles."""
+    from matplotlib.colors import to_rgba
+
+    from rescon.robustness.results import Certificate
+
+    ax = draw_network(_square(), certificate=Certificate.from_labels([1, 2], [4]))
+    circles, squares, diamonds = ax.collections[-3:]
+    p = palette()
+    assert [tuple(f) for f in circles.get_facecolors()] == [to_rgba(p[0])]  # node 3
+    assert [tuple(f) for f in squares.get_facecolors()] == [to_rgba(p[0]), to_rgba(p[1])]
+    assert [tuple(f) for f in diamonds.get_facecolors()] == [to_rgba(p[2])]
+    assert [len(c.get_offsets()) for c in (circles, squares, diamonds)] == [1, 2, 1]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend[-2:] == ["S1 of the violating pair (2)", "S2 of the violating pair (1)"]
+
+
+@pytest.mark.parametrize(
+    "cert,must",
+    [
+        (([1, 9], [2]), "S1 names 9, not a node"),
+        (([1], [1, 2]), "disjoint; both hold 1"),
+        (([1],), "a pair"),
+        (5, "a pair"),
+        (([1], 2), "a pair"),
+        ("ab", "a pair"),
+    ],
+)
+def test_bad_certificate_is_an_input_error(cert, must):
+    """A pair naming an unknown node, overlapping sets or a non-pair: a one-line error."""
+    with pytest.raises(ValueError, match=must):
+        draw_network(_square(), certificate=cert)
+
+
 def test_missing_position_is_an_input_error():
     """A `pos` without some node is a one-line error naming the node."""
     with pytest.raises(ValueError, match="node 4"):

@@ -13,6 +13,7 @@ from rescon._interrupt import graceful
 from rescon.cli._common import (
     COLORS_FILE_HELP,
     add_graph_input_args,
+    check_distinct_paths,
     check_time_limit_flag,
     load_graph,
     print_json,
@@ -30,6 +31,7 @@ examples:
   rescon robustness g.graphml --check rs --r 2 --s 2 --classic   classic (2,2)-robust?
   rescon robustness g.graphml --check r --r 4                    4-robust with coloring?
   rescon robustness g.graphml --check mono                       mono-chromatic robust?
+  rescon robustness g.graphml --check rs --r 4 --s 4 --plot pair.png   draw the violating pair
 
 exit codes: 0 report printed (some figures may be bounds only) / check holds, 1 check does
 not hold, 3 check undecided (time limit or Ctrl-C), 2 bad input, 130 aborted.  Ctrl-C stops
@@ -82,6 +84,12 @@ def register(subparsers) -> None:
         metavar="SEC",
         help="stop solvers after SEC seconds and report proven bounds (inf: no limit)",
     )
+    p.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="with --check: draw the network to FILE (.png, .pdf, .svg, ...) with the "
+        "violating pair marked, S1 as squares and S2 as diamonds",
+    )
     p.set_defaults(run=run)
 
 
@@ -94,6 +102,13 @@ def _fail(msg: str):
 def _validate(args) -> str | None:
     """Check the flag combination before any file is read; returns the notion name."""
     check_time_limit_flag(args.time_limit)
+    if args.plot is not None:
+        if args.check is None:
+            _fail("--plot needs --check (the drawing marks that check's violating pair)")
+        from rescon.plotting import check_figure_path
+
+        check_distinct_paths({"FILE": args.file, "--colors": args.colors}, {"--plot": args.plot})
+        check_figure_path(args.plot, "--plot")
     for name in ("r", "s"):
         val = getattr(args, name)
         if val is not None and val < 1:
@@ -180,9 +195,28 @@ def run(args) -> int:
         print_json(out)
     else:
         print(format_check(res, source=args.file, notes=net.notes, interrupted=stopped.interrupted))
+    if args.plot:
+        _plot_check(net, res, args.plot, source=args.file)
     if res.holds is None:
         return 3
     return 0 if res.holds else 1
+
+
+def _plot_check(net, res, path: str, *, source: str) -> None:
+    """The network with the check's violating pair marked, titled with the verdict."""
+    import os
+
+    from rescon.plotting import save_figure
+    from rescon.plotting.graphs import draw_network
+
+    what = _NOTION_TEXT[res.notion.value].format(r=res.r, s=res.s)
+    name = os.path.basename(source) or source
+    if res.holds is None:
+        title = f"{name}: {what}? undecided"
+    else:
+        title = f"{name} {'is' if res.holds else 'is not'} {what}"
+    ax = draw_network(net, title=title, certificate=res.certificate)
+    save_figure(ax.figure, path, tight=True)
 
 
 # ---------------------------------------------------------------------------- human output

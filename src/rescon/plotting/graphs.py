@@ -84,6 +84,7 @@ def draw_network(
     node_size: float | None = None,
     adversary_label: str = "adversary",
     show_labels: bool | None = None,
+    certificate: Any = None,
 ):
     """Draw a network with nodes filled by their color, labels shown and a color legend.
 
@@ -111,6 +112,10 @@ def draw_network(
     adversary_label : str, default "adversary"
         Legend text of the ringed nodes (e.g. ``"S1"`` when marking one side of a
         certificate instead).
+    certificate : Certificate or (S1, S2), optional
+        A violating pair (e.g. ``is_robust(...).certificate``), in user labels: the nodes
+        of S1 are drawn as squares, those of S2 as diamonds, each named in the legend with
+        its size. The sets must be disjoint and made of nodes of ``net``.
 
     Returns
     -------
@@ -169,13 +174,34 @@ def draw_network(
         )
 
     adv = set(adversaries or ())
+    sides = _certificate_sides(net, certificate)
     rank = _color_ranks(net.color_labels)
     fills = [_PALETTE[rank[int(c)] % len(_PALETTE)] for c in net.colors]
     xs = [pos[lab][0] for lab in net.labels]
     ys = [pos[lab][1] for lab in net.labels]
     edgecolors = ["black" if lab in adv else "#333333" for lab in net.labels]
     widths = [3.0 if lab in adv else 1.0 for lab in net.labels]
-    ax.scatter(xs, ys, s=node_size, c=fills, edgecolors=edgecolors, linewidths=widths, zorder=3)
+    # one scatter per marker shape (matplotlib takes one marker per call); without a
+    # certificate every node is in the first, so the node collection is the last one
+    paired = sides[0] | sides[1]
+    for marker, size, keep in (
+        ("o", node_size, lambda lab: lab not in paired),
+        ("s", node_size * 0.9, lambda lab: lab in sides[0]),
+        ("D", node_size * 0.7, lambda lab: lab in sides[1]),
+    ):
+        idx = [i for i, lab in enumerate(net.labels) if keep(lab)]
+        if marker != "o" and not idx:
+            continue
+        ax.scatter(
+            [xs[i] for i in idx],
+            [ys[i] for i in idx],
+            s=size,
+            marker=marker,
+            c=[fills[i] for i in idx],
+            edgecolors=[edgecolors[i] for i in idx],
+            linewidths=[widths[i] for i in idx],
+            zorder=3,
+        )
     for lab, x, y in zip(net.labels, xs, ys, strict=True) if show_labels else ():
         ax.text(
             x,
@@ -204,6 +230,20 @@ def draw_network(
                     label=f"{lab} ({sizes[c]})",
                 )
             )
+    marked = () if certificate is None else zip(("S1", "S2"), ("s", "D"), sides, strict=True)
+    for name, marker, members in marked:
+        legend.append(
+            Line2D(
+                [],
+                [],
+                marker=marker,
+                ls="",
+                markersize=8,
+                markerfacecolor="white",
+                markeredgecolor="#333333",
+                label=f"{name} of the violating pair ({len(members)})",
+            )
+        )
     if adv:
         legend.append(
             Line2D(
@@ -230,3 +270,36 @@ def draw_network(
     ax.set_ylim(min(ys) - pad, max(ys) + pad)
     ax.set_axis_off()
     return ax
+
+
+def _certificate_sides(net: Network, certificate: Any) -> tuple[set, set]:
+    """The two sets of ``certificate`` (a Certificate or a pair of label collections),
+    checked: disjoint and made of nodes of ``net``; two empty sets for None."""
+    if certificate is None:
+        return set(), set()
+    from rescon.errors import GraphInputError
+
+    parts: tuple[Any, ...] = ()
+    if hasattr(certificate, "S1") and hasattr(certificate, "S2"):
+        parts = (certificate.S1, certificate.S2)
+    elif isinstance(certificate, Iterable) and not isinstance(certificate, str):
+        parts = tuple(certificate)
+    if len(parts) != 2 or not all(
+        isinstance(p, Iterable) and not isinstance(p, str) for p in parts
+    ):
+        raise GraphInputError("`certificate` must be a Certificate or a pair (S1, S2) of node sets")
+    known = set(net.labels)
+    sides = []
+    for name, part in zip(("S1", "S2"), parts, strict=True):
+        labs = list(part)  # part may be an iterator
+        members = set(labs)
+        for lab in labs:
+            if lab not in known:
+                raise GraphInputError(f"`certificate` {name} names {lab!r}, not a node")
+        sides.append(members)
+    common = sides[0] & sides[1]
+    if common:
+        raise GraphInputError(
+            f"`certificate` S1 and S2 must be disjoint; both hold {next(iter(common))!r}"
+        )
+    return sides[0], sides[1]
