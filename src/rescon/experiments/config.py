@@ -25,7 +25,9 @@ means a one-value axis.
     algorithms: [wmsr, rcpc]
     robustness:                  # settings, not axes
       method: auto               # auto | exact | cpsat | milp | heuristic
-      time_limit: null           # seconds per figure and per worst-case search, null = none
+      time_limit: null           # seconds per robustness report (all the figures of a
+                                 # colored graph together) and per worst-case search;
+                                 # null = none
     simulation:
       steps: 200                 # rounds per run
       tol: 1.0e-6                # agreement: spread of normal values <= tol
