@@ -31,6 +31,7 @@ _LAZY = {
     "RobustnessReport": "rescon.robustness.results",
     "is_robust": "rescon.robustness.api",
     "robustness_report": "rescon.robustness.api",
+    "robustness_figure": "rescon.robustness.api",
     "verify_certificate": "rescon.robustness.api",
     "max_r": "rescon.robustness.api",
     "max_s": "rescon.robustness.api",

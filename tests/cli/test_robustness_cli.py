@@ -539,3 +539,73 @@ def test_plot_of_a_check_that_holds_has_no_pair(tmp_path, capsys, drawn):
         drawn["certificate"] is None and drawn["title"] == "k5_5.graphml is mono-chromatic robust"
     )
     assert b"<svg" in svg.read_bytes()
+
+
+# ---------------------------------------------------------------------------- --figure
+def test_figure_json_is_the_report_figure(capsys):
+    """--figure NAME --json prints that figure of the report (value, bounds, proven,
+    certificate) with its name, the method and the seconds; the certificate verifies."""
+    from rescon.robustness import api
+
+    net = read_graph(EXAMPLE)
+    rep = api.robustness_report(net)
+    for name in ("classic_r", "classic_s", "classic_F_total", "colored_F_total", "colored_F_local"):
+        code, out, err = run_cli(capsys, EXAMPLE, "--figure", name, "--json")
+        assert code == 0, err
+        d = json.loads(out)
+        assert {"figure", "value", "lower", "upper", "proven", "method", "seconds", "notes"} <= set(
+            d
+        )
+        assert d["figure"] == name and d["method"] == "exact"
+        want = getattr(rep, name).to_dict()
+        assert {k: d[k] for k in want} == json.loads(json.dumps(want))
+    cert = json.loads(run_cli(capsys, EXAMPLE, "--figure", "colored_F_total", "--json")[1])
+    assert cert["value"] == 3  # the README's headline figure for this graph
+    assert api.verify_certificate(
+        net, (cert["certificate"]["S1"], cert["certificate"]["S2"]), "colored_rs", r=5, s=5
+    )
+
+
+def test_figure_human_output_names_what_the_pair_breaks(capsys):
+    """The text names the figure, its value, and what the printed pair violates."""
+    code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "colored_F_total")
+    assert code == 0
+    assert out.splitlines()[0].endswith("colored F_total = 3")
+    assert "pair breaking (5, 5)-robustness with coloring:" in out
+    code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "classic_s", "--r", 1)
+    assert "classic max s at r = 1 = 6" in out and "pair breaking (1, 7)-robustness:" in out
+
+
+def test_figure_time_limited_gives_bounds_with_a_note(monkeypatch, capsys):
+    """A figure left open is printed as its proven bounds with a note, exit 0."""
+    from rescon.robustness import api
+    from rescon.robustness.results import Figure
+
+    monkeypatch.setattr(api, "robustness_figure", lambda *a, **k: Figure.bounds(1, 3))
+    code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "classic_r", "--time-limit", 1, "--json")
+    d = json.loads(out)
+    assert code == 0 and d["proven"] is False and (d["lower"], d["upper"]) == (1, 3)
+    assert d["notes"] == ["time limit reached: bounds only"]
+
+
+@pytest.mark.parametrize(
+    "argv,must",
+    [
+        (["--figure", "colored_r", "--check", "mono"], ("--figure and --check",)),
+        (["--figure", "colored_r", "--r", "2"], ("--r goes only with --figure classic_s",)),
+        (["--figure", "classic_s", "--s", "2"], ("--figure takes no --s",)),
+        (["--figure", "classic_r", "--classic"], ("--classic does not apply to --figure",)),
+    ],
+)
+def test_figure_bad_flags(capsys, argv, must):
+    """Inconsistent --figure flags: exit 2, one line naming them."""
+    one_line_error(capsys, EXAMPLE, *argv, must=must)
+
+
+def test_figure_plot_marks_its_pair(tmp_path, capsys, drawn):
+    """--figure with --plot draws the pair behind the figure's upper bound."""
+    png = tmp_path / "f.png"
+    code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "colored_F_total", "--json", "--plot", png)
+    assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
+    assert drawn["certificate"].to_dict() == json.loads(out)["certificate"]
+    assert drawn["title"] == "example.graphml: colored F_total = 3"

@@ -8,6 +8,8 @@ import sys
 import networkx as nx
 import numpy as np
 import pytest
+from graph_strategies import colored_graphs
+from hypothesis import HealthCheck, given, settings
 
 from rescon.errors import GraphInputError
 from rescon.network import as_network
@@ -345,3 +347,45 @@ def test_certificates_list_text_labels_in_natural_order():
 
     cert = Certificate.from_labels(["10", "4", "2"], ["n10", "n2"])
     assert cert.S1 == ("2", "4", "10") and cert.S2 == ("n2", "n10")
+
+
+# ---------------------------------------------------------------------------- one figure
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(colored_graphs(max_nodes=9))
+def test_robustness_figure_is_the_report_figure(G):
+    """robustness_figure(G, name) gives each figure of the exact report (value, bounds,
+    proven), and the CP-SAT backend gives the same values: classic_s is taken at the max r,
+    as in the report."""
+    from rescon.robustness.results import FIGURES
+
+    rep = api.robustness_report(G, method="exact")
+    for name in FIGURES:
+        want = getattr(rep, name)
+        got = api.robustness_figure(G, name)
+        assert (got.value, got.proven) == (want.value, want.proven), name
+        sat = api.robustness_figure(G, name, method="cpsat")
+        assert (sat.value, sat.proven) == (want.value, want.proven), name
+
+
+def test_robustness_figure_classic_s_at_a_given_r():
+    """With ``r``, classic_s is max s at that r (max_s), not at the max r."""
+    G = nx.circulant_graph(8, [1, 2])  # max r = 2
+    assert api.max_r(G).value == 2
+    assert api.robustness_figure(G, "classic_s", r=1) == api.max_s(G, 1)
+    assert api.robustness_figure(G, "classic_s").value == api.max_s(G, 2).value
+    assert api.max_s(G, 1).value != api.max_s(G, 2).value
+
+
+@pytest.mark.parametrize(
+    "name,kw,must",
+    [
+        ("classic_max_r", {}, "unknown figure 'classic_max_r'; valid: classic_r, classic_s"),
+        ("colored_r", {"r": 2}, "`r` applies only to the figure 'classic_s'"),
+        ("classic_s", {"r": 0}, "r"),
+    ],
+)
+def test_robustness_figure_bad_input(name, kw, must):
+    """An unknown figure lists the valid ones; ``r`` with another figure, or out of range,
+    is an error naming it."""
+    with pytest.raises(GraphInputError, match=must):
+        api.robustness_figure(nx.cycle_graph(5), name, **kw)

@@ -718,6 +718,9 @@ class _SpentAfter:
     def at(self, fraction):
         return self._clock.at(fraction)
 
+    def slice(self, seconds):
+        return self  # one budget of decisions for every pass and figure
+
 
 def _spent_report(net, pairs=()):
     """build_report on a clock spent after one decision, with an oracle answering "holds"
@@ -763,3 +766,105 @@ def test_colored_F_total_unbounded_is_asked_first_and_survives_a_spent_clock():
     assert ipc.first_failure(gd, (A, ~A), "colored_F") < ipc.INF
     _, asked = _spent_report(cnet, [(A, ~A)])
     assert (Notion.COLORED_RS, 9, 9) not in asked
+
+
+class _VirtualClock:
+    """A time limit on a virtual clock that only the oracle below advances (no waiting);
+    slices share it, each with its own deadline, as :meth:`Clock.slice` does."""
+
+    def __init__(self, limit: float, now: list[float] | None = None) -> None:
+        self.now = [0.0] if now is None else now
+        self.deadline = limit
+
+    def left(self):
+        return max(0.0, self.deadline - self.now[0])
+
+    def share(self, k=1):
+        return self.left() / max(1, k)
+
+    def expired(self):
+        return self.left() <= 0.0
+
+    def elapsed(self):
+        return self.now[0]
+
+    def slice(self, seconds):
+        if seconds is None:
+            return self
+        return _VirtualClock(min(self.deadline, self.now[0] + seconds), self.now)
+
+
+def _exact_answer(net, notion, r, s):
+    """The exact engine's answer as a decision oracle gives it: (status, internal pair)."""
+    from rescon.robustness import _ip_common as ipc
+
+    res = exact.check(net, notion, r, s)
+    if res.holds:
+        return ipc.HOLDS, None
+    idx = {lab: i for i, lab in enumerate(net.labels)}
+    A, B = np.zeros(net.n, dtype=bool), np.zeros(net.n, dtype=bool)
+    A[[idx[v] for v in res.certificate.S1]] = True
+    B[[idx[v] for v in res.certificate.S2]] = True
+    return ipc.VIOLATED, (A, B)
+
+
+def test_a_hard_figure_does_not_starve_the_easy_ones_under_a_time_limit():
+    """With a time limit the report spreads it over its figures: an oracle that spends every
+    second it is given on classic (r, s) questions (classic s and F_total) and answers every
+    other question exactly and at once still leaves classic r and every colored figure
+    proven, with the values of the exact engine; the classic (r, s) figures come out as
+    bounds that contain the exact ones. (The report used to give the hard figures all the
+    time, so the colored ones, searched last, stayed open.)"""
+    from rescon.robustness import _ip_common as ipc
+
+    G = nx.circulant_graph(12, [1, 2, 3])
+    nx.set_node_attributes(G, {v: v % 3 for v in G}, "color")
+    net = as_network(G)
+    clock = _VirtualClock(100.0)
+    hard = []
+
+    def decide(notion, r, s, seconds, hint):
+        if notion is Notion.CLASSIC_RS:
+            hard.append(seconds)
+            clock.now[0] += seconds
+            return ipc.UNKNOWN, None
+        clock.now[0] += 0.01
+        return _exact_answer(net, notion, r, s)
+
+    rep = ipc.build_report(net, method="test", decide=decide, pairs=[], clock=clock, progress=False)
+    truth = exact.report(net)
+    assert hard and 0 < max(hard) < 100.0  # the hard questions ran out of their own slices
+    for name in ("classic_r", "colored_r", "colored_F_total", "colored_F_local"):
+        fig, want = getattr(rep, name), getattr(truth, name)
+        assert fig.proven and fig.value == want.value, name
+    for name in ("classic_s", "classic_F_total"):
+        fig, want = getattr(rep, name), getattr(truth, name)
+        assert fig.lower <= (want.value if want.value is not None else fig.lower), name
+        assert fig.upper is None or want.value is None or want.value <= fig.upper, name
+
+
+def test_classic_F_total_lower_bound_from_an_unproven_max_s():
+    """(r, m)-robustness proven at the proven max r gives F_total >= min(r, m) - 1 even when
+    max s itself is left open: an oracle that answers only classic r and the (4, s <= 3)
+    questions of the max-s search (circulant C_12(1, 2, 3, 4): max r = 4, max s = 4,
+    F_total = 3) leaves F_total at least 2, above what F_local = 1 gives, and the colored
+    F_total (at least the classic one) too. The report used to take this bound only from a
+    proven max s."""
+    from rescon.robustness import _ip_common as ipc
+
+    net = as_network(nx.circulant_graph(12, [1, 2, 3, 4]))
+    truth = exact.report(net)
+    assert (truth.classic_r.value, truth.classic_s.value, truth.classic_F_total.value) == (4, 4, 3)
+
+    def decide(notion, r, s, seconds, hint):
+        if notion is Notion.CLASSIC_R or (notion is Notion.CLASSIC_RS and r == 4 and s <= 3):
+            return _exact_answer(net, notion, r, s)
+        return ipc.UNKNOWN, None
+
+    rep = ipc.build_report(
+        net, method="test", decide=decide, pairs=[], clock=ipc.Clock(None), progress=False
+    )
+    assert rep.classic_r.proven and rep.classic_r.value == 4
+    assert not rep.classic_s.proven and rep.classic_s.lower == 3
+    assert rep.classic_F_local.value == 1
+    assert rep.classic_F_total.lower == 2 and rep.colored_F_total.lower >= 2

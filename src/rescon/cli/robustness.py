@@ -7,6 +7,7 @@ pair is printed), 3 = a time limit (or Ctrl-C) left the check undecided, 2 = bad
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from rescon._interrupt import graceful
@@ -20,6 +21,15 @@ from rescon.cli._common import (
 )
 
 METHODS = ("auto", "exact", "cpsat", "milp", "heuristic")
+FIGURES = (
+    "classic_r",
+    "classic_s",
+    "classic_F_total",
+    "classic_F_local",
+    "colored_r",
+    "colored_F_total",
+    "colored_F_local",
+)
 CHECKS = ("rs", "r", "mono")
 
 EPILOG = """\
@@ -32,8 +42,9 @@ examples:
   rescon robustness g.graphml --check r --r 4                    4-robust with coloring?
   rescon robustness g.graphml --check mono                       mono-chromatic robust?
   rescon robustness g.graphml --check rs --r 4 --s 4 --plot pair.png   draw the violating pair
+  rescon robustness big.graphml --figure colored_F_total --time-limit 60   one figure, all the time
 
-exit codes: 0 report printed (some figures may be bounds only) / check holds, 1 check does
+exit codes: 0 report or figure printed (some figures may be bounds only) / check holds, 1 check does
 not hold, 3 check undecided (time limit or Ctrl-C), 2 bad input, 130 aborted.  Ctrl-C stops
 a long solve and prints what is proven so far (as a time limit would); press it twice to
 abort.  In the JSON report a plain figure is null when unbounded (its <name>_bounds has
@@ -85,10 +96,17 @@ def register(subparsers) -> None:
         help="stop solvers after SEC seconds and report proven bounds (inf: no limit)",
     )
     p.add_argument(
+        "--figure",
+        choices=FIGURES,
+        help="compute this one figure of the report alone, with the whole time limit "
+        "(a report shares it among all its figures); classic_s is max s at --r R, or at "
+        "the max r without --r",
+    )
+    p.add_argument(
         "--plot",
         metavar="FILE",
-        help="with --check: draw the network to FILE (.png, .pdf, .svg, ...) with the "
-        "violating pair marked, S1 as squares and S2 as diamonds",
+        help="with --check or --figure: draw the network to FILE (.png, .pdf, .svg, ...) "
+        "with the violating pair marked, S1 as squares and S2 as diamonds",
     )
     p.set_defaults(run=run)
 
@@ -103,8 +121,8 @@ def _validate(args) -> str | None:
     """Check the flag combination before any file is read; returns the notion name."""
     check_time_limit_flag(args.time_limit)
     if args.plot is not None:
-        if args.check is None:
-            _fail("--plot needs --check (the drawing marks that check's violating pair)")
+        if args.check is None and args.figure is None:
+            _fail("--plot needs --check or --figure (the drawing marks its violating pair)")
         from rescon.plotting import check_figure_path
 
         check_distinct_paths({"FILE": args.file, "--colors": args.colors}, {"--plot": args.plot})
@@ -113,6 +131,18 @@ def _validate(args) -> str | None:
         val = getattr(args, name)
         if val is not None and val < 1:
             _fail(f"--{name} must be >= 1, got {val}")
+    if args.figure is not None:
+        if args.check is not None:
+            _fail("--figure and --check ask different questions; give one of them")
+        if args.classic:
+            _fail(
+                "--classic does not apply to --figure (the figure's name says classic_ or colored_)"
+            )
+        if args.s is not None:
+            _fail("--figure takes no --s")
+        if args.r is not None and args.figure != "classic_s":
+            _fail(f"--r goes only with --figure classic_s, not {args.figure}")
+        return None
     if args.check is None:
         for name in ("r", "s"):
             if getattr(args, name) is not None:
@@ -164,6 +194,8 @@ def run(args) -> int:
                 f"{args.file}: {net.n} nodes, more than the exact method's {EXACT_MAX_NODES} "
                 f"(it needs 2^n bytes per pass); use --method cpsat (or auto) instead"
             )
+    if args.figure is not None:
+        return _run_figure(args, net)
     if notion is None:
         # figures left open by Ctrl-C carry the note "interrupted (Ctrl-C)"
         with graceful():
@@ -202,21 +234,102 @@ def run(args) -> int:
     return 0 if res.holds else 1
 
 
-def _plot_check(net, res, path: str, *, source: str) -> None:
-    """The network with the check's violating pair marked, titled with the verdict."""
-    import os
+def _run_figure(args, net) -> int:
+    """``--figure NAME``: one figure with the whole time limit, printed; exit 0."""
+    import time
 
+    from rescon.robustness import api
+
+    method = api.resolve_method(args.method, net)
+    t0 = time.perf_counter()
+    with graceful() as stopped:
+        fig = api.robustness_figure(
+            net, args.figure, r=args.r, method=args.method, time_limit=args.time_limit
+        )
+    seconds = time.perf_counter() - t0
+    notes = list(net.notes)
+    if not fig.proven:
+        notes.append(
+            "interrupted (Ctrl-C)"
+            if stopped.interrupted
+            else "heuristic method: bounds only"
+            if method == "heuristic"
+            else "time limit reached: bounds only"
+        )
+    if args.json:
+        out = {"figure": args.figure, **fig.to_dict()}
+        if args.r is not None:
+            out["r"] = args.r
+        out.update(method=method, seconds=seconds, notes=notes)
+        print_json(out)
+    else:
+        print(format_figure(args.figure, fig, source=args.file, r=args.r))
+        print(f"method: {method}, {_secs(seconds)}")
+        if notes:
+            print("notes: " + "; ".join(notes))
+    if args.plot:
+        _save_drawing(
+            net,
+            fig.certificate,
+            args.plot,
+            f"{os.path.basename(args.file) or args.file}: {_figure_title(args.figure, args.r)} "
+            f"= {_fig(fig, kind=_kind(args.figure))}",
+        )
+    return 0
+
+
+def _kind(figure: str) -> str:
+    return figure.split("_", 1)[1][0]  # "r", "s" or "F"
+
+
+def _figure_title(figure: str, r: int | None) -> str:
+    side, what = figure.split("_", 1)
+    at = (" at max r" if r is None else f" at r = {r}") if figure == "classic_s" else ""
+    return f"{side} {'max ' + what if what in ('r', 's') else what}{at}"
+
+
+def _breaks(figure: str, upper: int, r: int | None) -> str:
+    """What the certificate of a figure with this upper bound violates, in words."""
+    colored = figure.startswith("colored_")
+    what = figure.split("_", 1)[1]
+    if what == "r":
+        p = f"{upper + 1}-robustness"
+    elif what == "s":
+        p = f"({'max r' if r is None else r}, {upper + 1})-robustness"
+    elif what == "F_total":
+        p = f"({upper + 2}, {upper + 2})-robustness"
+    else:
+        p = f"{2 * upper + 3}-robustness"
+    return p + (" with coloring" if colored else "")
+
+
+def format_figure(figure: str, fig, *, source: str = "", r: int | None = None) -> str:
+    """One figure in words, with the pair behind its upper bound."""
+    lines = [f"{source}: {_figure_title(figure, r)} = {_fig(fig, kind=_kind(figure))}"]
+    if fig.certificate is not None and fig.upper is not None:
+        lines.append(f"  pair breaking {_breaks(figure, fig.upper, r)}:")
+        lines.append(f"    S1 = {_set(fig.certificate.S1)}")
+        lines.append(f"    S2 = {_set(fig.certificate.S2)}")
+    return "\n".join(lines)
+
+
+def _save_drawing(net, certificate, path: str, title: str) -> None:
     from rescon.plotting import save_figure
     from rescon.plotting.graphs import draw_network
 
+    ax = draw_network(net, title=title, certificate=certificate)
+    save_figure(ax.figure, path, tight=True)
+
+
+def _plot_check(net, res, path: str, *, source: str) -> None:
+    """The network with the check's violating pair marked, titled with the verdict."""
     what = _NOTION_TEXT[res.notion.value].format(r=res.r, s=res.s)
     name = os.path.basename(source) or source
     if res.holds is None:
         title = f"{name}: {what}? undecided"
     else:
         title = f"{name} {'is' if res.holds else 'is not'} {what}"
-    ax = draw_network(net, title=title, certificate=res.certificate)
-    save_figure(ax.figure, path, tight=True)
+    _save_drawing(net, res.certificate, path, title)
 
 
 # ---------------------------------------------------------------------------- human output

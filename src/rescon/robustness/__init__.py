@@ -25,6 +25,7 @@ _LAZY = {
     "is_robust": "rescon.robustness.api",
     "is_monochromatic_robust": "rescon.robustness.api",
     "robustness_report": "rescon.robustness.api",
+    "robustness_figure": "rescon.robustness.api",
     "verify_certificate": "rescon.robustness.api",
     "max_r": "rescon.robustness.api",
     "max_s": "rescon.robustness.api",

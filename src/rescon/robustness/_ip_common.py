@@ -54,7 +54,6 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -607,6 +606,16 @@ class Clock:
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
 
+    def slice(self, seconds: float | None) -> Clock:
+        """A clock on the same start whose deadline comes at most ``seconds`` from now
+        (this clock itself without a time limit)."""
+        if self.deadline is None or seconds is None:
+            return self
+        sub = Clock(None)
+        sub.t0 = self.t0
+        sub.deadline = min(self.deadline, time.perf_counter() + max(0.0, seconds))
+        return sub
+
     def at(self, fraction: float) -> float | None:
         """The moment ``fraction`` of the time limit is used up (``None`` without one): the
         deadline of the heuristic phase that runs before the searches."""
@@ -952,90 +961,167 @@ def build_report(
         notes.append(SINGLE_NODE_NOTE)
         return done(**single_node_figures())
     pool = PairPool(gd, pairs)
-    common: dict[str, Any] = dict(clock=clock, method=method, progress=progress)
     colored_F_unbounded = _probe_colored_top(gd, decide, pool, clock, method, progress)
-
-    # ---- classic max r (finite for n >= 2: any two singletons break r = n)
     lo_r = cheap_lower_r(gd)
     more = None if intensify is None else (lambda left: intensify(pool.pairs, left))
-    classic_r, p_r = search_figure(
-        gd,
-        "classic_r",
-        decide,
-        pool,
-        lo=lo_r,
-        top=n,
-        steps_left=6,
-        probe=PROBE_SECONDS if more else None,
-        intensify=more,
-        **common,
-    )
-    classic_F_local = _half(classic_r)
-
-    # ---- classic max s at max r
-    if classic_r.proven and classic_r.value == 0:
-        classic_s = Figure.exact(None)
-        notes.append("classic s is taken at r = 0, where every node counts, so it is unbounded")
-    elif not classic_r.proven:
-        classic_s = Figure.bounds(0, None)
-        notes.append("classic s is unknown because max r is not proven")
-    else:
-        classic_s = _max_s(gd, classic_r.lower, decide, pool, clock, method, progress)
-
-    # ---- classic F_total: F + 1 <= max r; a proven max s = m at r gives F >= m - 1;
-    # (2F+1)-robust implies (F+1, F+1)-robust (remove the <= F valid nodes of a violating
-    # pair: the rest breaks 2F+1), so F_total >= F_local
-    lo_f = max(-1 if lo_r == 0 else 0, classic_F_local.lower)
-    r_val = classic_r.lower
-    if classic_r.proven and classic_s.proven:
-        s_val = r_val if classic_s.value is None else min(classic_s.value, r_val)
-        lo_f = max(lo_f, s_val - 1)
-    if p_r is not None:
-        pool.add(p_r)
-    classic_F_total, _ = search_figure(
-        gd, "classic_F", decide, pool, lo=lo_f, top=n, steps_left=4, **common
-    )
-
-    # ---- mono-chromatic robust = colored max r unbounded
+    figs: dict[str, Figure] = {}
     # at most four colors: split them into two pairs (SPEC §2, Theorem 4)
     mono: bool | None = False if net.n_colors <= 4 else None
-    colored_r, _ = search_figure(
-        gd, "colored_r", decide, pool, lo=classic_r.lower, top=n, steps_left=3, **common
-    )
-    if colored_r.proven:
-        mono = colored_r.value is None
-    elif mono is None and mono_decide is not None:
-        status, pair = mono_decide(clock.share(2))
-        if status == VIOLATED:
-            mono = False
-            pool.add(pair)
-        elif status == HOLDS:
-            mono = True
-    colored_F_local = _half(colored_r)
 
-    # ---- colored F_total: at least the classic one (valid sets only grow with coloring)
-    # the same lemma holds with coloring: drop X (one color) from a violating pair and its
-    # nodes see <= 2F outside and <= 2 colors, breaking (2F+1)-robustness with coloring
-    colored_F_total, _ = search_figure(
-        gd,
-        "colored_F",
-        decide,
-        pool,
-        lo=n if colored_F_unbounded else max(classic_F_total.lower, colored_F_local.lower),
-        top=n,
-        steps_left=1,
-        **common,
-    )
+    def lower(name: str, *known: int) -> int:
+        prev = figs.get(name)
+        return max(known if prev is None else (*known, prev.lower))
+
+    def one_pass(pclock: Clock) -> None:
+        nonlocal mono
+
+        def open_(name: str) -> bool:
+            return name not in figs or not figs[name].proven
+
+        def fclock(name: str) -> Clock:
+            # an even share of the pass for each search still to run; what a search
+            # leaves unused goes to the ones after it
+            k = sum(open_(x) for x in _REPORT_SEARCHES[_REPORT_SEARCHES.index(name) :])
+            left = pclock.left()
+            return pclock.slice(None if left is None else left / max(1, k))
+
+        if open_("classic_r"):
+            figs["classic_r"], _ = search_figure(
+                gd,
+                "classic_r",
+                decide,
+                pool,
+                lo=lower("classic_r", lo_r),
+                top=n,
+                steps_left=6,
+                probe=PROBE_SECONDS if more else None,
+                intensify=more,
+                clock=fclock("classic_r"),
+                method=method,
+                progress=progress,
+            )
+        classic_r = figs["classic_r"]
+
+        # ---- classic max s at max r
+        if classic_r.proven and classic_r.value == 0:
+            figs["classic_s"] = Figure.exact(None)
+        elif not classic_r.proven:
+            figs["classic_s"] = Figure.bounds(0, None)
+        elif open_("classic_s"):
+            figs["classic_s"] = _max_s(
+                gd,
+                classic_r.lower,
+                decide,
+                pool,
+                fclock("classic_s"),
+                method,
+                progress,
+                lo=lower("classic_s", 1),
+            )
+        classic_s = figs["classic_s"]
+
+        # ---- classic F_total: F + 1 <= max r; (r, m)-robustness at r proven gives
+        # F >= min(r, m) - 1 for the largest such m proven; (2F+1)-robust implies
+        # (F+1, F+1)-robust (remove the <= F valid nodes of a violating pair: the rest
+        # breaks 2F+1), so F_total >= F_local
+        lo_f = max(-1 if lo_r == 0 else 0, _half(classic_r).lower)
+        if classic_r.proven and classic_r.value:
+            s_lo = classic_r.value if classic_s.unbounded else classic_s.lower
+            if s_lo >= 1:
+                lo_f = max(lo_f, min(s_lo, classic_r.value) - 1)
+        if open_("classic_F"):
+            figs["classic_F"], _ = search_figure(
+                gd,
+                "classic_F",
+                decide,
+                pool,
+                lo=lower("classic_F", lo_f),
+                top=n,
+                steps_left=4,
+                clock=fclock("classic_F"),
+                method=method,
+                progress=progress,
+            )
+
+        # ---- mono-chromatic robust = colored max r unbounded
+        if open_("colored_r"):
+            figs["colored_r"], _ = search_figure(
+                gd,
+                "colored_r",
+                decide,
+                pool,
+                lo=lower("colored_r", classic_r.lower),
+                top=n,
+                steps_left=3,
+                clock=fclock("colored_r"),
+                method=method,
+                progress=progress,
+            )
+        colored_r = figs["colored_r"]
+        if colored_r.proven:
+            mono = colored_r.value is None
+        elif mono is None and mono_decide is not None:
+            status, pair = mono_decide(pclock.share(2))
+            if status == VIOLATED:
+                mono = False
+                pool.add(pair)
+            elif status == HOLDS:
+                mono = True
+
+        # ---- colored F_total: at least the classic one (valid sets only grow with
+        # coloring); the same lemma holds with coloring: drop X (one color) from a
+        # violating pair and its nodes see <= 2F outside and <= 2 colors, breaking
+        # (2F+1)-robustness with coloring
+        if open_("colored_F"):
+            figs["colored_F"], _ = search_figure(
+                gd,
+                "colored_F",
+                decide,
+                pool,
+                lo=n
+                if colored_F_unbounded
+                else lower("colored_F", figs["classic_F"].lower, _half(colored_r).lower),
+                top=n,
+                steps_left=1,
+                clock=fclock("colored_F"),
+                method=method,
+                progress=progress,
+            )
+
+    if decide is None or clock.left() is None:
+        one_pass(clock)
+    else:
+        # A time limit: the first pass spreads part of it evenly over the searches, so
+        # that an easy figure is proven even when an earlier one is hard (a random
+        # 10-regular graph, n = 100, 3 colors, 30 s: classic s took it all and left
+        # colored F_total at [1, 5], where its two decisions take 1 s each); the second
+        # pass gives what is left to the figures still open, in the same order.
+        left = clock.left()
+        one_pass(clock.slice(None if left is None else FIRST_PASS_SHARE * left))
+        if not clock.expired() and not all(f.proven for f in figs.values()):
+            one_pass(clock)
+    classic_r = figs["classic_r"]
+    if classic_r.proven and classic_r.value == 0:
+        notes.append("classic s is taken at r = 0, where every node counts, so it is unbounded")
+    elif not classic_r.proven:
+        notes.append("classic s is unknown because max r is not proven")
     return done(
         classic_r=classic_r,
-        classic_s=classic_s,
-        classic_F_total=classic_F_total,
-        classic_F_local=classic_F_local,
-        colored_r=colored_r,
-        colored_F_total=colored_F_total,
-        colored_F_local=colored_F_local,
+        classic_s=figs["classic_s"],
+        classic_F_total=figs["classic_F"],
+        classic_F_local=_half(classic_r),
+        colored_r=figs["colored_r"],
+        colored_F_total=figs["colored_F"],
+        colored_F_local=_half(figs["colored_r"]),
         monochromatic_robust=mono,
     )
+
+
+#: the report's figure searches, in the order each pass runs them
+_REPORT_SEARCHES = ("classic_r", "classic_s", "classic_F", "colored_r", "colored_F")
+
+#: share of a report's time limit that its first pass spreads over the searches
+FIRST_PASS_SHARE = 0.5
 
 
 def _probe_colored_top(
@@ -1084,14 +1170,17 @@ def _max_s(
     clock: Clock,
     method: str,
     progress: bool,
+    *,
+    lo: int = 1,
 ) -> Figure:
-    """Max s at r: the largest s with (r, s)-robustness; s = n + 1 holding = unbounded."""
+    """Max s at r: the largest s with (r, s)-robustness (``lo`` known to hold); s = n + 1
+    holding = unbounded."""
     fig, _ = search_figure(
         gd,
         f"classic_s@{r}",
         decide,
         pool,
-        lo=1,
+        lo=lo,
         top=gd.n + 1,
         clock=clock,
         steps_left=5,

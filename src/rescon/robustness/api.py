@@ -50,7 +50,13 @@ from rescon.robustness.notions import (
     pair_violates,
     parse_notion,
 )
-from rescon.robustness.results import Certificate, CheckResult, Figure, RobustnessReport
+from rescon.robustness.results import (
+    FIGURES,
+    Certificate,
+    CheckResult,
+    Figure,
+    RobustnessReport,
+)
 
 __all__ = [
     "AUTO_EXACT_DENSITY",
@@ -65,6 +71,7 @@ __all__ = [
     "max_r",
     "max_s",
     "resolve_method",
+    "robustness_figure",
     "robustness_report",
     "verify_certificate",
 ]
@@ -224,6 +231,11 @@ def robustness_report(
     LeBlanc 2013) and F_local (max F with (2F+1)-robustness); with coloring max r
     (unbounded iff mono-chromatic robust), F_total (Theorem 1a, RCP-C), F_local (Theorem 1b),
     mono-chromatic robust (Theorem 3), number of colors and the largest color class.
+
+    ``time_limit`` covers the whole report. The solvers spread the first half of what
+    the heuristic pair search leaves evenly over the five figure searches, so that a hard
+    figure does not keep the easy ones from being proven, and give the rest to the figures
+    still open. For the whole time on one figure use :func:`max_r` or :func:`f_total`.
 
     Returns
     -------
@@ -492,3 +504,57 @@ def f_local(
         return _f_local_of_r(one)
     rep = robustness_report(net, method=method, time_limit=time_limit)
     return rep.colored_F_local if colored else rep.classic_F_local
+
+
+def robustness_figure(
+    G: Any,
+    name: str,
+    *,
+    r: int | None = None,
+    method: str = "auto",
+    time_limit: float | None = None,
+    color_attr: str = "color",
+) -> Figure:
+    """One figure of :func:`robustness_report` alone, with the whole time limit.
+
+    ``name`` is a report figure: ``"classic_r"``, ``"classic_s"``, ``"classic_F_total"``,
+    ``"classic_F_local"``, ``"colored_r"``, ``"colored_F_total"`` or ``"colored_F_local"``
+    (:data:`~rescon.robustness.results.FIGURES`). ``classic_s`` is max s at ``r`` when it
+    is given, else at the max r (as in the report: computed first, sharing the time limit;
+    max s stays unknown, ``[0, None]``, when that max r is not proven). Past the exact
+    engine a report shares its time limit among all the figures, so a single figure can
+    come out proven here where the report leaves bounds.
+
+    >>> import networkx as nx
+    >>> robustness_figure(nx.complete_graph(7), "classic_F_total").value
+    3
+    """
+    if name not in FIGURES:
+        raise GraphInputError(f"unknown figure {name!r}; valid: {', '.join(FIGURES)}")
+    if r is not None and name != "classic_s":
+        raise GraphInputError(f"`r` applies only to the figure 'classic_s', not {name!r}")
+    net = as_network(G, color_attr=color_attr)
+    time_limit = check_time_limit(time_limit)
+    colored = name.startswith("colored_")
+    kind = name.split("_", 1)[1]
+    opts: dict[str, Any] = dict(colored=colored, method=method)
+    if kind == "r":
+        return max_r(net, time_limit=time_limit, **opts)
+    if kind == "F_total":
+        return f_total(net, time_limit=time_limit, **opts)
+    if kind == "F_local":
+        return f_local(net, time_limit=time_limit, **opts)
+    if net.n == 1:
+        return robustness_report(net, method=method).classic_s  # its single-node convention
+    deadline = None if time_limit is None else time.perf_counter() + time_limit
+    if r is None:
+        fig = max_r(net, time_limit=time_limit, **opts)
+        if not fig.proven or fig.value is None:  # (classic r is finite for n >= 2)
+            return Figure.bounds(0, None)
+        if fig.value == 0:
+            return Figure.exact(None)  # at r = 0 every node counts (as in the report)
+        r = fig.value
+    left = None if deadline is None else deadline - time.perf_counter()
+    if left is not None and left <= 0:  # max r took the whole time limit
+        return Figure.bounds(0, None)
+    return max_s(net, r, time_limit=left, **opts)
