@@ -412,3 +412,45 @@ def test_grow_refuses_a_node_count_no_run_could_reach(tmp_path, capsys):
     assert "--nodes must be between 1 and" in capsys.readouterr().err and not out.exists()
     with pytest.raises(GraphInputError, match="n_nodes"):
         grow_rs_colored(2, 2, MAX_GROWTH_NODES + 1)
+
+
+def test_design_without_seed_reports_a_seed_that_reproduces_the_coloring(wheel, capsys):
+    """design without --seed draws a seed, prints it (JSON "seed", a text line), and the
+    same command with that --seed finds the same coloring."""
+    argv = ["design", str(wheel), "--colors", "3", "--target", "F_total=1"]
+    argv += ["--method", "heuristic"]
+    assert main([*argv, "--json"]) == 0
+    first = _json(capsys)
+    assert isinstance(first["seed"], int)
+    assert main([*argv, "--seed", str(first["seed"]), "--json"]) == 0
+    again = _json(capsys)
+    assert again["seed"] == first["seed"] and again["coloring"] == first["coloring"]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "random seed: " in text and "(rerun with --seed " in text
+
+
+def test_grow_without_seed_reports_a_seed_that_reproduces_the_graph(tmp_path, capsys):
+    """grow without --seed draws a seed, prints it (JSON "seed", a text line), and the same
+    command with that --seed writes the same graph."""
+    a, b = tmp_path / "a.graphml", tmp_path / "b.graphml"
+    argv = ["grow", "--target", "rs=2,2", "--nodes", "14"]
+    assert main([*argv, "--out", str(a), "--json"]) == 0
+    first = _json(capsys)
+    assert isinstance(first["seed"], int)
+    assert main([*argv, "--out", str(b), "--seed", str(first["seed"]), "--json"]) == 0
+    assert _json(capsys) == {**first, "out": str(b)}
+    ga, gb = read_graph(a), read_graph(b)
+    assert ga.coloring() == gb.coloring()
+    assert ga.labels == gb.labels and ga.edge_list() == gb.edge_list()
+    assert main([*argv, "--out", str(a)]) == 0
+    assert "(rerun with --seed " in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("cmd", ["simulate", "grow", "design"])
+def test_seed_help_says_a_fresh_seed_is_drawn_and_printed(cmd, capsys):
+    """--help of each seeded command states what happens without --seed."""
+    with pytest.raises(SystemExit):
+        main([cmd, "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "without --seed a fresh seed is drawn and printed" in help_text

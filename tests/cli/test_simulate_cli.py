@@ -332,3 +332,34 @@ def test_save_refuses_labels_that_would_repeat_a_csv_column(tmp_path, capsys):
     res = simulate(nx.complete_graph([1, "1", "x"]), F=0, steps=2, seed=0)
     with pytest.raises(GraphInputError, match="share its column name '1'"):
         res.to_csv(tmp_path / "u.csv")
+
+
+def test_a_run_without_seed_reports_the_drawn_seed_which_reproduces_it(capsys, graph_file):
+    """Without --seed a seed is drawn and reported (JSON "seed", a text line); passing it
+    back as --seed gives the same run, in JSON and in text."""
+    argv = [graph_file, "--F", 1, "--adversaries", "n0", "--attack", "random", "--steps", 30]
+    code, out, _ = run_cli(capsys, *argv, "--json")
+    assert code == 0
+    first = json.loads(out)
+    assert isinstance(first["seed"], int) and first["seed"] >= 0
+    code, out, _ = run_cli(capsys, *argv, "--seed", first["seed"], "--json")
+    assert code == 0 and json.loads(out) == first
+
+    code, text, _ = run_cli(capsys, *argv)
+    assert code == 0
+    line = next(x for x in text.splitlines() if x.startswith("random seed: "))
+    seed = int(line.split()[2])
+    assert f"(rerun with --seed {seed})" in line
+    code, again, _ = run_cli(capsys, *argv, "--seed", seed)
+    assert code == 0
+    assert again.replace(f"random seed: {seed}\n", "") == text.replace(line + "\n", "")
+
+
+def test_not_simulated_json_has_a_null_seed(capsys, tmp_path):
+    """A worst-case run that simulates nothing reports "seed": null (no seed was used)."""
+    path = tmp_path / "k5.graphml"
+    write_graph(nx.complete_graph(5), path)
+    code, out, _ = run_cli(capsys, path, "--F", 1, "--adversaries", "worst-case", "--json")
+    assert code == 0
+    d = json.loads(out)
+    assert d["simulated"] is False and d["seed"] is None

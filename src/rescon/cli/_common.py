@@ -68,6 +68,27 @@ def load_graph(args, path: str | None = None, *, colors: bool = True):
     )
 
 
+SEED_HELP_TAIL = "; without --seed a fresh seed is drawn and printed, so the run can be repeated"
+
+
+def resolve_seed(seed: int | None) -> tuple[int | None, bool]:
+    """``(seed, drawn)``: ``--seed`` as given, or a fresh 32-bit seed when it is absent.
+
+    A run without ``--seed`` used to draw from OS entropy and report nothing, so an
+    interesting run could not be repeated; drawing the seed here lets the command print it.
+    """
+    if seed is not None:
+        return seed, False
+    import secrets
+
+    return secrets.randbits(32), True
+
+
+def seed_line(seed: int | None, drawn: bool) -> str:
+    """The text-output line reporting the seed of a run."""
+    return f"random seed: {seed} (rerun with --seed {seed})" if drawn else f"random seed: {seed}"
+
+
 def check_time_limit_flag(value: float | None) -> None:
     """``--time-limit`` must be a positive number of seconds (NaN refused; inf means no limit)."""
     if value is not None and not value > 0:

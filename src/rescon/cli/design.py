@@ -11,12 +11,15 @@ from __future__ import annotations
 import argparse
 
 from rescon.cli._common import (
+    SEED_HELP_TAIL,
     add_format_args,
     check_distinct_paths,
     check_graph_out,
     check_time_limit_flag,
     load_graph,
     print_json,
+    resolve_seed,
+    seed_line,
     write_result_graph,
 )
 
@@ -40,7 +43,8 @@ note: here --colors is the NUMBER of colors k; the input graph's own colors are 
 JSON: "coloring" is a list of [node, color] pairs (labels as in the file); "figures" holds
 "colored.F_total" (null = unbounded when "colored.F_total_proven" is true, else not
 computed: past the exact engine's size), "target_met", "colors_used", "largest_class" (and
-"cost"); "bound" is the proven upper bound on F_total for max:F_total.
+"cost"); "bound" is the proven upper bound on F_total for max:F_total; "seed" is the seed
+used (drawn when --seed is absent).
 
 exit codes: 0 found (written to --out), 1 proven infeasible or undecided (an unverified
 candidate coloring is still printed and written), 2 bad input."""
@@ -123,7 +127,11 @@ def register(subparsers) -> None:
     p.add_argument(
         "--time-limit", type=float, metavar="SEC", help="seconds for the search (inf: no limit)"
     )
-    p.add_argument("--seed", type=int, help="seed of the random starts / local search")
+    p.add_argument(
+        "--seed",
+        type=int,
+        help="seed of the random starts / local search" + SEED_HELP_TAIL,
+    )
     p.add_argument(
         "--out",
         metavar="FILE",
@@ -156,6 +164,7 @@ def run(args) -> int:
         except GraphInputError as exc:
             raise GraphInputError(f"--fixed: {exc}") from None
         fixed = {match.find(v, source): c for v, c in raw.items()}
+    seed, drawn = resolve_seed(args.seed)
     res = design_coloring(
         net,
         args.k,
@@ -165,12 +174,13 @@ def run(args) -> int:
         cost=_per_color(args.cost, "cost"),
         method=args.method,
         time_limit=args.time_limit,
-        seed=args.seed,
+        seed=seed,
     )
     out = write_result_graph(res, args)
     notes = list(dict.fromkeys([*net.notes, *res.notes]))
     if args.json:
         out["notes"] = notes
+        out["seed"] = seed
         print_json(out)
     else:
         if res.feasible is False:
@@ -200,6 +210,7 @@ def run(args) -> int:
             elif res.coloring is not None:
                 for v, c in res.coloring.items():
                     print(f"  {v}\t{c}")
+        print(seed_line(seed, drawn))
         if notes:
             print("notes: " + "; ".join(notes))
     # a coloring whose check did not finish is a candidate, not a success

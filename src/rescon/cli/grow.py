@@ -9,11 +9,14 @@ from __future__ import annotations
 import argparse
 
 from rescon.cli._common import (
+    SEED_HELP_TAIL,
     add_format_args,
     check_distinct_paths,
     check_graph_out,
     load_graph,
     print_json,
+    resolve_seed,
+    seed_line,
 )
 
 EPILOG = """\
@@ -64,7 +67,9 @@ def register(subparsers) -> None:
         help="number of colors new nodes draw from (default 3; mono: 5, at least 5)",
     )
     p.add_argument("--classic", action="store_true", help="classic (one-color) growth")
-    p.add_argument("--seed", type=int, help="random seed")
+    p.add_argument(
+        "--seed", type=int, help="seed of the colors and attachments drawn" + SEED_HELP_TAIL
+    )
     p.add_argument("--start", metavar="FILE", help="start graph (must meet the target)")
     p.add_argument("--out", metavar="FILE", required=True, help="output graph file")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
@@ -111,24 +116,25 @@ def run(args) -> int:
         raise GraphInputError("--format and --directed describe the --start file; give --start")
     start = load_graph(args, args.start) if args.start else None
     r, s = int(tgt.r or 1), int(tgt.s or 1)
+    seed, drawn = resolve_seed(args.seed)
     if tgt.kind == "mono":
         if start is not None:
             raise GraphInputError("--target mono grows from K5; --start is not supported")
-        con = mono_robust_growth(args.nodes, seed=args.seed, n_colors=n_colors or 5)
+        con = mono_robust_growth(args.nodes, seed=seed, n_colors=n_colors or 5)
     elif args.classic:
         if tgt.kind == "r":
-            con = grow_classic_rs(r, 1, args.nodes, seed=args.seed, start=start)
+            con = grow_classic_rs(r, 1, args.nodes, seed=seed, start=start)
         else:
-            con = grow_classic_rs(r, s, args.nodes, seed=args.seed, start=start)
+            con = grow_classic_rs(r, s, args.nodes, seed=seed, start=start)
     elif tgt.kind == "r":
         if rule == "ii":
             raise GraphInputError("rule 'ii' is for rs targets; r targets take i, iii or mixed")
         con = grow_r_colored(
-            r, args.nodes, rule=rule, n_colors=n_colors or 3, seed=args.seed, start=start
+            r, args.nodes, rule=rule, n_colors=n_colors or 3, seed=seed, start=start
         )
     else:
         con = grow_rs_colored(
-            r, s, args.nodes, rule=rule, n_colors=n_colors or 3, seed=args.seed, start=start
+            r, s, args.nodes, rule=rule, n_colors=n_colors or 3, seed=seed, start=start
         )
     write_graph(con.network, args.out)
     notes = list(dict.fromkeys([*(start.notes if start is not None else ()), *con.notes]))
@@ -136,12 +142,14 @@ def run(args) -> int:
         d = con.to_dict()
         d["out"] = args.out
         d["notes"] = notes
+        d["seed"] = seed
         print_json(d)
     else:
         print(
             f"grew {con.network.n} nodes, {con.network.n_edges} edges, "
             f"guaranteed {tgt.describe() if con.guarantee is None else con.guarantee.describe()}; written to {args.out}"
         )
+        print(f"  {seed_line(seed, drawn)}")
         for note in notes:
             print(f"  {note}")
     return 0

@@ -14,11 +14,14 @@ import sys
 from typing import Any
 
 from rescon.cli._common import (
+    SEED_HELP_TAIL,
     add_graph_input_args,
     check_distinct_paths,
     check_time_limit_flag,
     load_graph,
     print_json,
+    resolve_seed,
+    seed_line,
 )
 
 EPILOG = """\
@@ -40,9 +43,11 @@ attacks (NAME[:key=value,...]):
   nonfinite:value=nan|inf|-inf|mixed
 
 --json prints {"agreement", "agreement_step", "final_spread", "safety_held", "normal_min",
-"normal_max", "simulated": true, ...}; with --adversaries worst-case on a graph robust
+"normal_max", "simulated": true, "seed", ...} ("seed": the seed used, drawn when --seed
+is absent); with --adversaries worst-case on a graph robust
 enough that no worst-case attack exists (or an undecided search), nothing is simulated:
-those keys are null, "simulated" false, "worst_case" null and "message" says why.
+those keys are null, "simulated" false, "worst_case" and "seed" null and "message" says
+why.
 
 exit codes: 0 the run finished (whatever its verdict), 2 bad input, 3 the search behind
 --adversaries worst-case undecided within --time-limit, 130 aborted (Ctrl-C).
@@ -103,7 +108,12 @@ def register(subparsers) -> None:
         help="skip the threat-model check (adversaries of several colors, too many)",
     )
     p.add_argument("--steps", type=int, default=500, help="number of rounds (default: 500)")
-    p.add_argument("--seed", type=int, default=None, help="seed of random initial values/attacks")
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="seed of random initial values/attacks" + SEED_HELP_TAIL,
+    )
     p.add_argument(
         "--init",
         metavar="FILE",
@@ -189,6 +199,7 @@ def _not_simulated(message: str) -> dict:
         **dict.fromkeys(VERDICT_KEYS),
         "simulated": False,
         "worst_case": None,
+        "seed": None,
         "message": message,
     }
 
@@ -288,6 +299,7 @@ def run(args) -> int:
         attack = args.attack  # None: simulate's own default (constant:value=1000)
         allow = args.allow_any_adversaries
 
+    seed, drawn = resolve_seed(args.seed)
     result = simulate(
         net,
         algorithm=args.algorithm,
@@ -296,7 +308,7 @@ def run(args) -> int:
         model=args.model,
         attack=attack,
         steps=args.steps,
-        seed=args.seed,
+        seed=seed,
         init=init,
         tol=args.tol,
         byzantine=True if args.byzantine else None,
@@ -314,7 +326,7 @@ def run(args) -> int:
         ax = result.plot()
         save_figure(ax.figure, args.plot, tight=True)
     if args.json:
-        out = {**result.to_dict(), "simulated": True}
+        out = {**result.to_dict(), "simulated": True, "seed": seed}
         if worst is not None:
             out["worst_case"] = worst.to_dict()
         print_json(out)
@@ -325,6 +337,7 @@ def run(args) -> int:
         f"{result.algorithm.upper()}, F={result.F}, F-{result.model} {kind} model, "
         f"attack {result.attack}; adversaries: {advs}"
     )
+    print(seed_line(seed, drawn))
     if worst is not None:
         print(
             f"worst-case attack from the pair S1={list(worst.S1)}, S2={list(worst.S2)} "
