@@ -184,3 +184,15 @@ def test_a_file_named_dash_is_an_ordinary_path(tmp_path, capsys, monkeypatch):
     argv = ["augment", "-", "--format", "graphml", "--target", "r=2", "--out", "-"]
     assert cli_main.main(argv) == 2
     assert "same file" in capsys.readouterr().err and (tmp_path / "-").read_bytes() == before
+
+
+def test_reproduce_help_lists_every_only_key(capsys):
+    """``rescon reproduce --help`` names every key --only accepts, not just an example."""
+    from rescon.experiments.reproduce import CLAIM_KEYS
+
+    with pytest.raises(SystemExit):
+        cli_main.main(["reproduce", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    for key in CLAIM_KEYS:
+        assert key in help_text.split("--only KEY", 1)[1]
+    assert "thm1a-sufficiency, thm1a-necessity" in help_text

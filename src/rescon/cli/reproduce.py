@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from rescon.experiments.claim_keys import CLAIM_KEYS
+
 DEFAULT_OUT = "reproduce-out"
 
 
@@ -35,7 +37,7 @@ def register(subparsers) -> None:
         metavar="KEY",
         action="append",
         help="run only the step producing this claim key (repeatable; the claims that step "
-        "also checks come with it), e.g. fig4",
+        f"also checks come with it), one of: {', '.join(CLAIM_KEYS)}",
     )
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(run=run)
@@ -44,7 +46,7 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction and print the claims table."""
     from rescon.errors import GraphInputError
-    from rescon.experiments.reproduce import CLAIM_KEYS, reproduce
+    from rescon.experiments.reproduce import reproduce
 
     if args.only:
         bad = [k for k in args.only if k not in CLAIM_KEYS]

@@ -53,6 +53,7 @@ import networkx as nx
 import numpy as np
 
 from rescon.errors import GraphInputError
+from rescon.experiments.claim_keys import CLAIM_KEYS
 from rescon.experiments.paper_graphs import (
     FIG6_LOCAL,
     FIG6_TOTAL,
@@ -1385,24 +1386,6 @@ _STEPS: tuple[tuple[str, Callable[[_Ctx], list[Claim]]], ...] = (
     ("Theorem 4 lower bound", _thm4_lower),
     ("Theorem 4 sharpness", _thm4_sharp),
     ("Theorem 5", _thm5),
-)
-
-#: Claim keys in report order.
-CLAIM_KEYS = (
-    "fig3a",
-    "fig3b",
-    "fig3c",
-    "fig4",
-    "fig6-total",
-    "fig6-local",
-    "thm1a-sufficiency",
-    "thm1a-necessity",
-    "thm1b",
-    "thm2",
-    "thm3",
-    "thm4-lower",
-    "thm4-sharp",
-    "thm5",
 )
 
 
