@@ -196,3 +196,21 @@ def test_reproduce_help_lists_every_only_key(capsys):
     for key in CLAIM_KEYS:
         assert key in help_text.split("--only KEY", 1)[1]
     assert "thm1a-sufficiency, thm1a-necessity" in help_text
+
+
+@pytest.mark.parametrize(
+    ("cmd", "needles"),
+    [
+        ("robustness", ["default: no limit"]),
+        ("design", ["default: no limit for the exact search", "60 s for the local search"]),
+        ("augment", ["default: no limit for the exact search", "60 s for greedy"]),
+    ],
+)
+def test_time_limit_help_states_the_default(cmd, needles, capsys):
+    """--help says what happens without --time-limit, not only what inf means."""
+    with pytest.raises(SystemExit):
+        cli_main.main([cmd, "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    entry = help_text.split("--time-limit SEC", 1)[1]
+    for needle in needles:
+        assert needle in entry

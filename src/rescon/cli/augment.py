@@ -56,7 +56,7 @@ def register(subparsers) -> None:
         metavar="SEC",
         help="seconds for the search (exact can take minutes on sparse graphs past about 10 "
         "nodes); past it, the best augmentation found so far is reported as not proven "
-        "minimal (inf: no limit)",
+        "minimal (default: no limit for the exact search, 60 s for greedy; inf: no limit)",
     )
     p.add_argument("--out", metavar="FILE", help="write the augmented graph here")
     p.add_argument("--json", action="store_true", help="print one JSON object")

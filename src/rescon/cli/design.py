@@ -125,7 +125,11 @@ def register(subparsers) -> None:
         help="search (default: auto = exact CP-SAT search up to 24 nodes, else local search)",
     )
     p.add_argument(
-        "--time-limit", type=float, metavar="SEC", help="seconds for the search (inf: no limit)"
+        "--time-limit",
+        type=float,
+        metavar="SEC",
+        help="seconds for the search (default: no limit for the exact search, 60 s for the "
+        "local search; inf: no limit)",
     )
     p.add_argument(
         "--seed",

@@ -93,7 +93,8 @@ def register(subparsers) -> None:
         "--time-limit",
         type=float,
         metavar="SEC",
-        help="stop solvers after SEC seconds and report proven bounds (inf: no limit)",
+        help="stop solvers after SEC seconds and report proven bounds (default: no limit, "
+        "Ctrl-C stops and prints what is proven so far; inf: no limit)",
     )
     p.add_argument(
         "--figure",
