@@ -35,9 +35,9 @@ examples:
 attacks (NAME[:key=value,...]):
   constant:value=1000         every adversary sends value
   hold                        adversaries keep their initial values
-  extremes:high=1000,low=-1000,mode=both|high|low
+  extremes:high=1000,low=-1000,mode=both|high|low   (both: low <= high)
   oscillating:amplitude=1,period=10,center=0,shape=sine|square
-  ramp:start=0,rate=1         a drifting value start + rate*t
+  ramp:start=0,rate=1         a drifting value start + rate*t (rate finite)
   random:low=-1,high=1        uniform values each round (per receiver if --byzantine)
   split:high=5,low=-5,by=current|initial   Byzantine: high to the upper half, low to the rest
   nonfinite:value=nan|inf|-inf|mixed

@@ -217,7 +217,7 @@ class Hold(Attack):
 class Extremes(Attack):
     """Push high and/or low: ``mode="both"`` sends ``high`` from the adversaries at even
     positions (sorted node order) and ``low`` from the others; ``"high"``/``"low"`` send
-    one extreme from all."""
+    one extreme from all. With ``mode="both"``, ``low`` must not exceed ``high``."""
 
     name = "extremes"
 
@@ -225,6 +225,12 @@ class Extremes(Attack):
         if mode not in ("both", "high", "low"):
             raise GraphInputError(f"extremes attack: mode must be both, high or low, got {mode!r}")
         self.high, self.low = _number("extremes", "high", high), _number("extremes", "low", low)
+        # swapped extremes would push the wrong way; only "both" sends the two of them
+        # (NaN compares false here: non-finite values are a deliberate attack)
+        if mode == "both" and self.low > self.high:
+            raise GraphInputError(
+                f"extremes attack: needs low <= high, got low={self.low:g}, high={self.high:g}"
+            )
         self.mode = mode
 
     def _vec(self, ctx):
@@ -278,19 +284,30 @@ class Oscillating(Attack):
 
 
 class Ramp(Attack):
-    """A drifting value ``start + rate * t``."""
+    """A drifting value ``start + rate * t``; ``rate`` must be finite (``start`` may be
+    non-finite, like any sent value)."""
 
     name = "ramp"
 
     def __init__(self, start: float = 0.0, rate: float = 1.0):
         self.start, self.rate = _number("ramp", "start", start), _number("ramp", "rate", rate)
+        if not math.isfinite(self.rate):
+            # an infinite rate gives inf * 0 = NaN at t = 0: no drift at all
+            raise GraphInputError(f"ramp attack: `rate` must be finite, got {self.rate}")
+
+    def _at(self, ts):
+        # a large finite rate may run past the float64 range over many rounds: the sent
+        # value saturates at +-inf (NaN against an infinite start), which the engine
+        # handles like any non-finite value, so numpy's warning would only be noise
+        with np.errstate(over="ignore", invalid="ignore"):
+            return self.start + self.rate * ts
 
     def values(self, t, ctx):
-        return np.full((ctx.n_adv, ctx.d), self.start + self.rate * t)
+        return np.full((ctx.n_adv, ctx.d), self._at(float(t)))
 
     def schedule(self, steps, ctx):
         ts = np.arange(steps + 1, dtype=float)
-        return _per_series(ts, self.start + self.rate * ts, ctx).copy()
+        return _per_series(ts, self._at(ts), ctx).copy()
 
 
 class RandomAttack(Attack):
