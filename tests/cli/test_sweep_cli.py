@@ -186,6 +186,21 @@ def test_plot_text_x_column_draws_categories(cfg, tmp_path, capsys):
     assert "rcpc" in capsys.readouterr().out
 
 
+def test_plot_bins_on_a_text_x_column_says_it_is_ignored(cfg, capsys):
+    """--bins with a categorical x is not dropped silently: stderr notes that --bins
+    applies only to a numeric x; a numeric x takes it without that note."""
+    assert _sweep(cfg) == 0
+    capsys.readouterr()
+    db = cfg.with_suffix(".sqlite")
+    tables, err = _plot_tables(
+        capsys, db, "--x", "algorithm", "--y", "agreement_rate", "--bins", "3"
+    )
+    assert {r["algorithm"] for r in tables["agreement_rate"]} == {"wmsr", "rcpc"}
+    assert "--bins applies only to a numeric x" in err and err.count("\n") == 1
+    _, err = _plot_tables(capsys, db, "--x", "k", "--y", "agreement_rate", "--bins", "3")
+    assert "--bins" not in err
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [

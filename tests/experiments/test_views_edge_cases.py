@@ -104,3 +104,12 @@ def test_few_distinct_x_values_are_kept_not_binned():
     t = views.aggregate(df, "F", "agreement_rate")
     assert t["F"].tolist() == [0, 1, 2, 3, 4, 5]
     assert (t["count"] == 2).all()
+
+
+def test_binned_attr_says_whether_x_was_cut():
+    """attrs["binned"] is True for a numeric x cut by bins, False for a text x, which bins
+    cannot cut (so a caller can say that bins had no effect)."""
+    df = _frame()
+    assert views.aggregate(df, "F", "agreement_rate", bins=2).attrs["binned"] is True
+    assert views.aggregate(df, "algorithm", "agreement_rate", bins=2).attrs["binned"] is False
+    assert views.aggregate(df, "F", "agreement_rate").attrs["binned"] is False

@@ -51,7 +51,12 @@ def register(subparsers) -> None:
         metavar="KEY=VALUE",
         help="keep rows with KEY == VALUE (the same KEY twice: either value)",
     )
-    p.add_argument("--bins", type=int, metavar="N", help="cut a numeric x into N equal-width bins")
+    p.add_argument(
+        "--bins",
+        type=int,
+        metavar="N",
+        help="cut a numeric x into N equal-width bins (a text or yes/no x is never cut)",
+    )
     p.add_argument(
         "--out", metavar="FILE", help="figure file (default: <DB stem>-<y>-vs-<x>.png next to DB)"
     )
@@ -99,6 +104,13 @@ def run(args: argparse.Namespace) -> int:
     if df.empty:
         raise GraphInputError(f"--filter {' '.join(args.filter)}: no row matches")
     tables = [views.aggregate(df, args.x, y, args.by, bins=args.bins) for y in args.y]
+    if args.bins is not None and not tables[0].attrs.get("binned", True):
+        # otherwise --bins on a text or yes/no x would be dropped without a word
+        print(
+            f"rescon plot: note: --bins ignored: x column {args.x!r} is not numeric "
+            "(--bins applies only to a numeric x)",
+            file=sys.stderr,
+        )
     for y, t in zip(args.y, tables, strict=True):
         for col, n in t.attrs.get("left_out", {}).items():
             why = (

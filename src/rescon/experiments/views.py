@@ -226,7 +226,8 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     x, by : str
         Grouping columns. ``x`` with more than 30 distinct numeric values (a measured
         quantity) is cut into ``bins`` equal-width bins (default 10) and reported at the bin
-        centres.
+        centres; ``bins`` given cuts any numeric x. A text or yes/no x is never cut
+        (``result.attrs["binned"]`` says whether x was).
     y : str
         A numeric or yes/no column, or ``<yes/no column>_rate`` (the mean of that column).
 
@@ -293,11 +294,12 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         raise GraphInputError(f"no row has both {y!r} and {x!r} to aggregate ({why})")
     work = pd.DataFrame({"_y": values.astype(float).to_numpy()})
     xs = df[x]
-    if (
+    binned = (
         pd.api.types.is_numeric_dtype(xs.dtype)
         and not _is_bool(xs)
         and (bins is not None or xs.nunique() > 30)
-    ):
+    )
+    if binned:
         cut = pd.cut(xs.astype(float), bins=bins or 10)
         xs = cut.map(lambda iv: iv.mid).astype(float)
     work["_x"] = xs.to_numpy()
@@ -312,6 +314,7 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
     out = out.sort_values([c for c in (by, x) if c is not None]).reset_index(drop=True)
     out.attrs["left_out"] = {c: n for c, n in left_out.items() if n}
     out.attrs["counts"] = "colored graphs" if per_graph else "rows"
+    out.attrs["binned"] = bool(binned)
     return out
 
 
