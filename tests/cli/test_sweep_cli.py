@@ -355,3 +355,28 @@ def test_sweep_scheduler_timeout_must_be_finite_and_positive(cfg, capsys, value)
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "--scheduler-timeout must be a finite number" in err
     assert not cfg.with_suffix(".sqlite").exists()
+
+
+def test_local_workers_are_capped_at_the_cpu_count_with_a_note(cfg, capsys, monkeypatch):
+    """--workers above os.cpu_count() starts only cpu_count local processes and says so in
+    one stderr line; --workers within it and --scheduler are passed on unchanged."""
+    import rescon.experiments.sweep as sweep_mod
+
+    seen = []
+    real = sweep_mod.run_sweep
+
+    def spy(*args, **kwargs):
+        seen.append((kwargs["workers"], kwargs["scheduler"]))
+        return real(*args, **{**kwargs, "workers": 0, "scheduler": None})
+
+    monkeypatch.setattr(sweep_mod, "run_sweep", spy)
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    assert main(["sweep", str(cfg), "--workers", "1000", "--no-progress", "--force-new"]) == 0
+    err = capsys.readouterr().err
+    assert seen[-1] == (2, None)
+    assert "--workers 1000 capped at 2, the number of CPUs" in err and err.count("\n") == 1
+    assert main(["sweep", str(cfg), "--workers", "2", "--no-progress", "--force-new"]) == 0
+    assert seen[-1] == (2, None) and "capped at" not in capsys.readouterr().err
+    tcp = "tcp://127.0.0.1:9"
+    assert main(["sweep", str(cfg), "--scheduler", tcp, "--no-progress", "--force-new"]) == 0
+    assert seen[-1] == (None, tcp) and "capped at" not in capsys.readouterr().err

@@ -7,6 +7,7 @@ Exit codes: 0 = every task ran (or was already done), 1 = some tasks recorded an
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from rescon.cli._common import print_json
@@ -64,7 +65,7 @@ def register(subparsers) -> None:
         "--workers",
         type=int,
         metavar="N",
-        help="local worker processes (default: number of CPUs; 0 = in process)",
+        help="local worker processes (default: number of CPUs, and at most that; 0 = in process)",
     )
     where.add_argument(
         "--scheduler",
@@ -96,12 +97,22 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.retry_errors and not args.resume:
         raise GraphInputError("--retry-errors needs --resume")
+    workers = args.workers
+    cpus = os.cpu_count() or 1
+    if workers is not None and workers > cpus:
+        # the tasks are CPU-bound: more processes than cores only add start-up and
+        # switching (--workers 1000 on 2 cores ran about 10x slower)
+        print(
+            f"rescon sweep: note: --workers {workers} capped at {cpus}, the number of CPUs",
+            file=sys.stderr,
+        )
+        workers = cpus
     summary = run_sweep(
         args.config,
         args.db,
         resume=args.resume,
         force_new=args.force_new,
-        workers=args.workers,
+        workers=workers,
         scheduler=args.scheduler,
         scheduler_timeout=args.scheduler_timeout,
         retry_errors=args.retry_errors,
