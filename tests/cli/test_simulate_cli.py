@@ -363,3 +363,41 @@ def test_not_simulated_json_has_a_null_seed(capsys, tmp_path):
     assert code == 0
     d = json.loads(out)
     assert d["simulated"] is False and d["seed"] is None
+
+
+@pytest.mark.parametrize("name", ["traj.json", "traj.GraphML", "traj.png", "traj.yml"])
+def test_save_to_a_name_of_another_format_is_refused_before_the_run(
+    capsys, graph_file, tmp_path, name
+):
+    """--save writes CSV, so a name whose extension says JSON, GraphML, an image or YAML
+    is a one-line error naming --save, exit 2, with no file written."""
+    target = tmp_path / name
+    code, out, err = run_cli(
+        capsys, graph_file, "--F", 1, "--adversaries", "n0", "--seed", 1, "--save", target
+    )
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "--save" in err and "writes CSV" in err
+    assert not target.exists()
+
+
+@pytest.mark.parametrize("name", ["traj.csv", "traj.tsv", "traj.txt", "traj"])
+def test_save_to_a_csv_like_name_still_writes(capsys, graph_file, tmp_path, name):
+    """CSV-like names (and none at all) are still written, one row per step."""
+    target = tmp_path / name
+    code, _, _ = run_cli(
+        capsys,
+        graph_file,
+        "--F",
+        1,
+        "--adversaries",
+        "n0",
+        "--seed",
+        1,
+        "--steps",
+        3,
+        "--save",
+        target,
+    )
+    assert code == 0
+    assert target.read_text().splitlines()[0].startswith("step,")
+    assert len(target.read_text().splitlines()) == 5

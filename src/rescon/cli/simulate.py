@@ -11,6 +11,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 from rescon.cli._common import (
@@ -53,7 +54,12 @@ exit codes: 0 the run finished (whatever its verdict), 2 bad input, 3 the search
 --adversaries worst-case undecided within --time-limit, 130 aborted (Ctrl-C).
 
 --save writes one CSV row per step (step 0 = initial) and one column per
-node (adversaries: the value sent; empty for Byzantine ones)."""
+node (adversaries: the value sent; empty for Byzantine ones); a --save name whose
+extension says another format (.json, .graphml, .gml, .png, .pdf, .svg, .yaml, .yml) is
+refused before the run."""
+
+#: --save extensions that name another format: CSV written there would mislead a reader
+NOT_CSV_SUFFIXES = (".json", ".graphml", ".gml", ".png", ".pdf", ".svg", ".yaml", ".yml")
 
 
 def register(subparsers) -> None:
@@ -132,7 +138,9 @@ def register(subparsers) -> None:
         action="store_true",
         help="stop once the spread is <= tol (trajectories are truncated)",
     )
-    p.add_argument("--save", metavar="CSV", help="write the trajectories as CSV")
+    p.add_argument(
+        "--save", metavar="CSV", help="write the trajectories as CSV (.csv, .tsv, .txt, ...)"
+    )
     p.add_argument("--plot", metavar="PNG", help="save a plot of the trajectories")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_graph_input_args(p)
@@ -228,6 +236,11 @@ def run(args) -> int:
     )
     if args.save:
         check_output_path(args.save, "--save")
+        suffix = Path(args.save).suffix.lower()
+        if suffix in NOT_CSV_SUFFIXES:
+            raise GraphInputError(
+                f"--save {args.save!r}: writes CSV, not {suffix[1:].upper()}; use a .csv name"
+            )
     if args.plot:
         check_figure_path(args.plot, "--plot")
     net = load_graph(args)
