@@ -452,6 +452,38 @@ def test_unproven_figures_and_undecided_check_are_not_presented_as_exact(monkeyp
     assert out.startswith("undecided") and "(3,3)-robust with coloring" in out
 
 
+def test_undecided_check_json_notes_say_the_time_limit_stopped_it(monkeypatch, capsys):
+    """An undecided --check --time-limit --json carries the note the text output gives
+    ("the time limit stopped the search"), not an empty notes list; a decided check gets
+    no such note."""
+    from rescon.robustness import api
+    from rescon.robustness.notions import Notion
+    from rescon.robustness.results import CheckResult
+
+    res = CheckResult(
+        notion=Notion.COLORED_RS,
+        r=3,
+        s=3,
+        holds=None,
+        certificate=None,
+        proven=False,
+        method="cpsat",
+        seconds=5.0,
+    )
+    monkeypatch.setattr(api, "is_robust", lambda *a, **kw: res)
+    argv = [EXAMPLE, "--check", "rs", "--r", 3, "--s", 3, "--time-limit", "5"]
+    code, text, _ = run_cli(capsys, *argv)
+    assert code == 3 and text.startswith("undecided: the time limit stopped the search;")
+    code, out, _ = run_cli(capsys, *argv, "--json")
+    assert code == 3
+    d = json.loads(out)
+    assert d["holds"] is None
+    assert d["notes"] == ["undecided: the time limit stopped the search"]
+    monkeypatch.undo()
+    code, out, _ = run_cli(capsys, EXAMPLE, "--check", "r", "--r", 1, "--json")
+    assert code == 0 and not any("undecided" in n for n in json.loads(out)["notes"])
+
+
 def test_method_and_time_limit_reach_the_api(monkeypatch, capsys):
     """--method and --time-limit are passed through unchanged to the API."""
     from rescon.robustness import api

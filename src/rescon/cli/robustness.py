@@ -225,6 +225,9 @@ def run(args) -> int:
         out["notes"] = [*net.notes, *out.get("notes", [])]
         if stopped.interrupted:
             out["notes"].append("interrupted (Ctrl-C)")
+        elif res.holds is None:
+            # the text output says why the check is undecided; a script reads it here
+            out["notes"].append(f"undecided: {_undecided_why(res, interrupted=False)}")
         print_json(out)
     else:
         print(format_check(res, source=args.file, notes=net.notes, interrupted=stopped.interrupted))
@@ -444,17 +447,20 @@ _NOTION_TEXT = {
 }
 
 
+def _undecided_why(res, *, interrupted: bool) -> str:
+    """Why a check came out undecided (``holds`` is None), for the text and the JSON."""
+    if res.method == "heuristic":
+        return "the heuristic found no violating pair (it cannot prove robustness)"
+    if interrupted:
+        return "Ctrl-C stopped the search"
+    return "the time limit stopped the search"
+
+
 def format_check(res, *, source: str = "", notes=(), interrupted: bool = False) -> str:
     """A check result in words, with the violating pair when it does not hold."""
     what = _NOTION_TEXT[res.notion.value].format(r=res.r, s=res.s)
     if res.holds is None:
-        why = (
-            "the heuristic found no violating pair (it cannot prove robustness)"
-            if res.method == "heuristic"
-            else "Ctrl-C stopped the search"
-            if interrupted
-            else "the time limit stopped the search"
-        )
+        why = _undecided_why(res, interrupted=interrupted)
         head = f"undecided: {why}; {source} may or may not be {what}"
     elif res.holds:
         head = f"holds: {source} is {what}"
