@@ -532,6 +532,36 @@ def test_cli_write_into_a_missing_folder_is_one_line_exit_2(tmp_path, capsys):
     assert err == (f"rescon grow: error: --out '{out}': directory '{out.parent}' does not exist")
 
 
+def test_an_unwritable_output_folder_is_caught_before_the_work(tmp_path, capsys, monkeypatch):
+    """An output folder that refuses new files (here: the temporary file atomic_write
+    needs) is one line naming --out and the folder, before the growth runs; a folder that
+    takes it is left as it was (the probe file is removed)."""
+    import tempfile
+
+    import rescon.design
+    from rescon.cli.main import main
+    from rescon.io import check_output_path
+
+    check_output_path(tmp_path / "fine.graphml", "--out")
+    assert list(tmp_path.iterdir()) == []
+
+    def refuse(*a, **k):
+        raise PermissionError(13, "Permission denied")
+
+    grown = []
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    monkeypatch.setattr(rescon.design, "grow_rs_colored", lambda *a, **k: grown.append(1))
+    out = tmp_path / "g.graphml"
+    assert main(["grow", "--target", "rs=2,2", "--nodes", "9", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        f"rescon grow: error: --out '{out}': cannot write in '{tmp_path}' (Permission denied)"
+    )
+    assert grown == [] and not out.exists()
+    # devices are written in place, never probed
+    check_output_path("/dev/null", "--save")
+
+
 def test_written_file_has_normal_permissions(tmp_path):
     """The atomic write does not leave the temp file's private 0600 mode behind."""
     p = tmp_path / "g.json"

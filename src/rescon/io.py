@@ -744,8 +744,11 @@ def read_graph(
 
 # ---------------------------------------------------------------------------- writers
 def check_output_path(path: str | os.PathLike, what: str = "output file") -> None:
-    """A one-line error unless a file can be created at ``path``: not a directory, and its
-    parent directory exists."""
+    """A one-line error unless a file can be created at ``path``: not a directory, its
+    parent directory exists, and :func:`atomic_write` can create its temporary file there
+    (tried, then removed), so that a long run does not end in a write error that loses
+    its result. Devices, pipes and paths into /dev or /proc are not tried: opening a FIFO
+    would block, and atomic_write writes those in place."""
     p = Path(path)
     if p.is_dir():
         raise GraphInputError(f"{what} {str(p)!r} is a directory, not a file")
@@ -754,6 +757,22 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Non
         if parent.exists():
             raise GraphInputError(f"{what} {str(p)!r}: {str(parent)!r} is not a directory")
         raise GraphInputError(f"{what} {str(p)!r}: directory {str(parent)!r} does not exist")
+    real = Path(os.path.realpath(p))
+    try:
+        regular_or_new = stat.S_ISREG(os.stat(p).st_mode)
+    except OSError:
+        regular_or_new = True  # a new file (or a dangling link to one)
+    if not regular_or_new or _is_special(p, real):
+        return
+    directory = real.parent if str(real.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{real.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise GraphInputError(
+            f"{what} {str(p)!r}: cannot write in {str(directory)!r} ({exc.strerror})"
+        ) from None
+    os.close(fd)
+    os.unlink(tmp)
 
 
 def output_format(path: str | os.PathLike, fmt: str | None = None) -> str:
