@@ -43,7 +43,7 @@ def register(subparsers) -> None:
     add_graph_input_args(
         p, colors_help="colors file (JSON node -> color, or CSV): kept in the --out graph"
     )
-    p.add_argument("--target", required=True, help="rs=R,S, r=R or F_total=F (classic)")
+    p.add_argument("--target", required=True, help="rs=R,S, r=R, F_total=F or F_local=F (classic)")
     p.add_argument(
         "--method",
         default="auto",

@@ -26,6 +26,7 @@ from rescon.cli._common import (
 EPILOG = """\
 targets (one syntax for design, grow, augment):
   F_total=F     (F+1,F+1)-robust with coloring (RCP-C tolerates F malicious of one color)
+  F_local=F     the same as r=2F+1 (RCP-C tolerates F-local attackers, Theorem 1b)
   rs=R,S        (R,S)-robust with coloring
   r=R           R-robust with coloring
   mono          mono-chromatic robust (needs >= 5 colors, Theorem 4)
@@ -102,7 +103,9 @@ def register(subparsers) -> None:
         required=True,
         help="number of colors available (k >= 1)",
     )
-    p.add_argument("--target", required=True, help="F_total=F, rs=R,S, r=R, mono or max:F_total")
+    p.add_argument(
+        "--target", required=True, help="F_total=F, F_local=F, rs=R,S, r=R, mono or max:F_total"
+    )
     p.add_argument(
         "--fixed",
         metavar="FILE",

@@ -26,6 +26,7 @@ targets and rules:
         rule ii   max(R,S) of one color + 1 of another
         rule iii  three neighbours of distinct colors
   --target r=R     R-robust with coloring: rule i = R neighbours of any color, rule iii
+                   (F_local=F is r=2F+1)
   --target mono    K5 with 5 colors, each new node joined to 3 distinct colors (no --rule;
                    new nodes draw their color from --colors K >= 5, default 5)
   --classic        classic (R,S)-robust: R+S-1 neighbours (LeBlanc et al. 2013; no --rule)
@@ -52,7 +53,7 @@ def register(subparsers) -> None:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--target", required=True, help="rs=R,S, F_total=F, r=R or mono")
+    p.add_argument("--target", required=True, help="rs=R,S, F_total=F, r=R, F_local=F or mono")
     p.add_argument(
         "--rule",
         choices=("i", "ii", "iii", "mixed"),

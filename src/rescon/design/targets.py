@@ -1,11 +1,12 @@
-"""One target syntax for every design command: ``F_total=F``, ``rs=R,S``, ``r=R``, ``mono``,
-``max:F_total``.
+"""One target syntax for every design command: ``F_total=F``, ``F_local=F``, ``rs=R,S``,
+``r=R``, ``mono``, ``max:F_total``.
 
 ============== ============================================================================
 text           meaning (colored unless ``classic=True``)
 ============== ============================================================================
 ``F_total=F``  (F+1, F+1)-robust with coloring (Theorem 1a: RCP-C tolerates F-total
                malicious nodes of one color); classic: (F+1, F+1)-robust (W-MSR)
+``F_local=F``  the same as ``r=2F+1`` (Theorem 1b: RCP-C tolerates F-local attackers)
 ``rs=R,S``     (R, S)-robust with coloring (Definition 4); classic: (R, S)-robust
 ``r=R``        R-robust with coloring (Definition 5); classic: R-robust
 ``mono``       mono-chromatic robust (Definition 6); no classic twin
@@ -25,9 +26,10 @@ from rescon.robustness.notions import Notion
 __all__ = ["TARGET_FORMS", "Target", "parse_target"]
 
 #: The accepted forms, as shown in error messages and ``--help``.
-TARGET_FORMS = "F_total=F, rs=R,S, r=R, mono, max:F_total"
+TARGET_FORMS = "F_total=F, F_local=F, rs=R,S, r=R, mono, max:F_total"
 
 _RE_F = re.compile(r"^\s*f_total\s*=\s*(-?\d+)\s*$", re.I)
+_RE_FL = re.compile(r"^\s*f_local\s*=\s*(-?\d+)\s*$", re.I)
 _RE_RS = re.compile(r"^\s*rs\s*=\s*(\d+)\s*,\s*(\d+)\s*$", re.I)
 _RE_R = re.compile(r"^\s*r\s*=\s*(\d+)\s*$", re.I)
 _RE_MONO = re.compile(r"^\s*mono\s*$", re.I)
@@ -44,7 +46,7 @@ class Target:
     r, s : int or None
         The notion's parameters (``F_total=F`` gives ``r = s = F + 1``).
     F : int or None
-        The F of ``F_total=F``.
+        The F of ``F_total=F`` (and of ``F_local=F``, read as ``r=2F+1``).
     classic : bool
         Classic (one-color, LeBlanc) notion instead of the colored one.
     """
@@ -153,8 +155,8 @@ def parse_target(text: str | Target, *, classic: bool = False) -> Target:
     Parameters
     ----------
     text : str or Target
-        One of ``F_total=F``, ``rs=R,S``, ``r=R``, ``mono``, ``max:F_total``
-        (case-insensitive); a :class:`Target` is returned as is (with ``classic`` applied
+        One of ``F_total=F``, ``F_local=F`` (read as ``r=2F+1``), ``rs=R,S``, ``r=R``,
+        ``mono``, ``max:F_total`` (case-insensitive); a :class:`Target` is returned as is (with ``classic`` applied
         when True).
     classic : bool, default False
         Read it as the classic (one-color) notion, e.g. for edge augmentation.
@@ -183,6 +185,11 @@ def parse_target(text: str | Target, *, classic: bool = False) -> Target:
         if F < 0:
             raise GraphInputError(f"bad target {text!r}: F must be >= 0")
         t = Target(kind="F_total", r=F + 1, s=F + 1, F=F, classic=classic)
+    elif m := _RE_FL.match(text):
+        F = int(m.group(1))
+        if F < 0:
+            raise GraphInputError(f"bad target {text!r}: F must be >= 0")
+        t = Target(kind="r", r=2 * F + 1, F=F, classic=classic)
     elif m := _RE_RS.match(text):
         r, s = int(m.group(1)), int(m.group(2))
         if r < 1 or s < 1:
