@@ -84,3 +84,48 @@ def test_numbers_given_as_text_are_refused(text):
             Constant(value=text)
         with pytest.raises(GraphInputError, match="must be a number"):
             Extremes(high=text)
+
+
+_DEEP = 100_000
+
+
+def _deep_graphml() -> str:
+    # yEd group nodes hold a nested <graph>, which networkx reads by recursion
+    opening = "".join(f'<node id="n{i}" yfiles.foldertype="group"><graph>' for i in range(3000))
+    return (
+        '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+        '<graph edgedefault="undirected"><node id="a"/>'
+        f"{opening}{'</graph></node>' * 3000}</graph></graphml>"
+    )
+
+
+@pytest.mark.parametrize(
+    ("name", "text"),
+    [
+        ("g.json", "[" * _DEEP + "]" * _DEEP),
+        # parses, but the list id is turned into a tuple by recursion
+        ("ids.json", '{"nodes": [{"id": ' + "[" * 900 + "]" * 900 + "}]}"),
+        ("g.gml", 'graph [ node [ id 0 label "a" x ' + "[ y " * 5000 + "1" + " ]" * 5000 + " ] ]"),
+        ("g.graphml", _deep_graphml()),
+    ],
+    ids=["json", "json-list-id", "gml", "graphml-groups"],
+)
+def test_deeply_nested_graph_file_is_a_one_line_error(tmp_path, name, text):
+    """A graph file nested too deeply (thousands of levels for a parser, hundreds for the
+    conversion of list ids into tuples) is a GraphInputError naming the file and saying it
+    is nested too deeply, not a RecursionError."""
+    p = tmp_path / name
+    p.write_text(text)
+    with pytest.raises(GraphInputError, match="nested too deeply") as info:
+        read_graph(p)
+    assert str(p) in str(info.value) and "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("depth", [_DEEP, 900])
+def test_deeply_nested_colors_file_is_a_one_line_error(tmp_path, depth):
+    """A colors JSON file nested too deeply for the parser, or for the conversion of list
+    colors into tuples after it, is a GraphInputError naming the colors file."""
+    p = tmp_path / "colors.json"
+    p.write_text('{"a": ' + "[" * depth + "]" * depth + "}")
+    with pytest.raises(GraphInputError, match=r"colors file '.*colors\.json': nested too deeply"):
+        read_colors(p)

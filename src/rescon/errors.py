@@ -7,12 +7,16 @@ Messages name the parameter, node or file at fault.
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
+
 __all__ = [
     "GraphInputError",
     "MissingDependencyError",
     "ResconError",
     "SolverError",
     "ThreatModelError",
+    "refuse_deep_nesting",
     "require",
     "reraise_interrupt",
 ]
@@ -82,3 +86,20 @@ def reraise_interrupt(exc: ImportError) -> None:
             raise KeyboardInterrupt from None
         seen.add(id(e))
         e = e.__cause__ or e.__context__
+
+
+@contextlib.contextmanager
+def refuse_deep_nesting(where: str) -> Iterator[None]:
+    """Turn a ``RecursionError`` inside the block into a one-line :class:`GraphInputError`
+    ``"<where>: nested too deeply ..."``. The JSON, YAML, GML and GraphML parsers, and the
+    conversions that walk what they return, recurse once per level of nesting, so a file of
+    a few thousand ``[`` would otherwise end in a traceback. ``where`` names the file or
+    the flag (``"--init 'x.json'"``)."""
+    try:
+        yield
+    except RecursionError:
+        # the stack is unwound by now: raising a fresh exception here is safe
+        raise GraphInputError(
+            f"{where}: nested too deeply to be read (lists, mappings or elements inside "
+            "each other hundreds of levels deep)"
+        ) from None

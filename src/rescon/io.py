@@ -71,7 +71,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from rescon.errors import GraphInputError
+from rescon.errors import GraphInputError, refuse_deep_nesting
 
 __all__ = [
     "FORMATS",
@@ -500,8 +500,9 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
     Raises
     ------
     GraphInputError
-        Missing or unreadable file, invalid JSON, a row without exactly two cells, or a
-        node given two different colors; the message names the file (and line).
+        Missing or unreadable file, invalid (or too deeply nested) JSON, a row without
+        exactly two cells, or a node given two different colors; the message names the
+        file (and line).
     """
     return _read_colors(path, nodes)[0]
 
@@ -511,23 +512,24 @@ def _read_colors(path: str | os.PathLike, nodes: Iterable[Hashable] | None) -> t
     p = Path(path)
     text = _decode(_read_bytes(p, "colors file"), p, "colors file")
     if p.suffix.lower() == ".json" or text.lstrip().startswith("{"):
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise GraphInputError(f"colors file {str(p)!r}: invalid JSON: {exc}") from None
-        if not isinstance(data, dict):
-            raise GraphInputError(
-                f"colors file {str(p)!r}: expected a JSON object node -> color, "
-                f"got {type(data).__name__}"
-            )
-        out = {}
-        for k, v in data.items():
-            v = _hashable(v)
-            if v is None or isinstance(v, dict):
+        with refuse_deep_nesting(f"colors file {str(p)!r}"):
+            try:
+                data = json.loads(text)
+            except json.JSONDecodeError as exc:
+                raise GraphInputError(f"colors file {str(p)!r}: invalid JSON: {exc}") from None
+            if not isinstance(data, dict):
                 raise GraphInputError(
-                    f"colors file {str(p)!r}: node {k!r} has no usable color ({v!r})"
+                    f"colors file {str(p)!r}: expected a JSON object node -> color, "
+                    f"got {type(data).__name__}"
                 )
-            out[k] = v
+            out = {}
+            for k, v in data.items():
+                v = _hashable(v)
+                if v is None or isinstance(v, dict):
+                    raise GraphInputError(
+                        f"colors file {str(p)!r}: node {k!r} has no usable color ({v!r})"
+                    )
+                out[k] = v
         return out, False
     node_strs = None if nodes is None else {str(x) for x in nodes}
     out = {}
@@ -670,9 +672,9 @@ def read_graph(
     Raises
     ------
     GraphInputError
-        Missing/unreadable file, unknown format, malformed or unsafe content, an empty
-        graph, a colors file naming an unknown node, or a node without a color while others
-        have one. Also ambiguous content: a GraphML, JSON or GML document under an
+        Missing/unreadable file, unknown format, malformed or unsafe content (a document
+        nested too deeply included), an empty graph, a colors file naming an unknown node,
+        or a node without a color while others have one. Also ambiguous content: a GraphML, JSON or GML document under an
         edge-list extension (without ``fmt``), a direction flag that is not a boolean, two
         declarations of a node giving one attribute two values, ids that are one node in
         Python (``1`` and ``true``), or a GraphML node without an id. Every message names
@@ -698,18 +700,19 @@ def read_graph(
             raise
         kind = "graphml"
     data = _read_bytes(p, "graph file")
-    if kind == "graphml":
-        g, notes = _read_graphml(data, p)
-    else:
-        text = _decode(data, p, "graph file")
-        if kind == "gml":
-            g, notes = _read_gml(text, p)
-        elif kind == "json":
-            g, notes = _read_json(text, p)
+    with refuse_deep_nesting(str(p)):
+        if kind == "graphml":
+            g, notes = _read_graphml(data, p)
         else:
-            g, notes = _read_edgelist(
-                text, p, directed=directed, csv_style=_is_csv(p, fmt), sniff=fmt is None
-            )
+            text = _decode(data, p, "graph file")
+            if kind == "gml":
+                g, notes = _read_gml(text, p)
+            elif kind == "json":
+                g, notes = _read_json(text, p)
+            else:
+                g, notes = _read_edgelist(
+                    text, p, directed=directed, csv_style=_is_csv(p, fmt), sniff=fmt is None
+                )
     if kind != "edgelist" and directed is not None and directed != g.is_directed():
         if directed:
             g = g.to_directed()

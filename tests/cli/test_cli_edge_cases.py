@@ -1,11 +1,13 @@
 """CLI leaves that write results: an infeasible design writes nothing, errata that hold are
-unexpected, directed files need no --directed flag."""
+unexpected, directed files need no --directed flag; inputs nested too deeply are bad input."""
 
 from __future__ import annotations
 
 import json
+from importlib.resources import files
 
 import networkx as nx
+import pytest
 
 from rescon.cli.main import main
 from rescon.experiments.reproduce import Claim, Report
@@ -47,3 +49,56 @@ def test_directed_graph_file_is_read_without_the_directed_flag(tmp_path, capsys)
     assert code == 0, cap.err
     d = json.loads(cap.out)
     assert d["directed"] is True and d["nodes"] == 3 and d["edges"] == 4
+
+
+_EXAMPLE = str(files("rescon") / "data" / "example.graphml")
+
+
+@pytest.mark.parametrize(
+    ("name", "args", "where"),
+    [
+        ("deep.json", ["robustness", "{file}"], "deep.json:"),
+        ("deep.json", ["robustness", _EXAMPLE, "--colors", "{file}"], "colors file '"),
+        ("deep.json", ["simulate", _EXAMPLE, "--F", "1", "--init", "{file}"], "--init "),
+        (
+            "deep.json",
+            ["design", _EXAMPLE, "--colors", "3", "--target", "rs=2,2", "--fixed", "{file}"],
+            "--fixed: colors file '",
+        ),
+        ("deep.yaml", ["sweep", "{file}"], "deep.yaml:"),
+    ],
+    ids=["graph", "colors", "init", "fixed", "sweep"],
+)
+def test_deeply_nested_input_file_exits_2_with_one_line(tmp_path, capsys, name, args, where):
+    """A JSON or YAML input nested thousands of levels deep (a graph file, --colors,
+    --init, --fixed, a sweep config) is one stderr line naming the file or flag and exit
+    code 2, not a RecursionError traceback and exit 1."""
+    path = tmp_path / name
+    if name.endswith(".yaml"):
+        path.write_text("name: " + "[" * 3000 + "]" * 3000 + "\n")
+    else:
+        path.write_text("[" * 100_000 + "]" * 100_000)
+    code = main([a.replace("{file}", str(path)) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and "nested too deeply" in err
+    assert where in err and str(path) in err
+
+
+def test_deeply_nested_adversaries_list_exits_2_with_one_line(capsys):
+    """A JSON --adversaries list nested thousands of levels deep is one stderr line naming
+    --adversaries and exit code 2."""
+    code = main(["simulate", _EXAMPLE, "--F", "1", "--adversaries", "[" * 5000 + "]" * 5000])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and "--adversaries: nested too deeply" in err
+
+
+def test_deeply_nested_previous_report_is_ignored(tmp_path):
+    """A report.json in the output folder nested too deeply to parse lists no previous
+    outputs (as any unreadable report does), so `rescon reproduce` neither crashes nor
+    deletes anything on its word."""
+    from rescon.experiments.reproduce import _previous_outputs
+
+    (tmp_path / "report.json").write_text("[" * 100_000 + "]" * 100_000)
+    assert _previous_outputs(tmp_path) == set()

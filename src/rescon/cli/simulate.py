@@ -150,14 +150,15 @@ def register(subparsers) -> None:
 def _adversary_labels(text: str, net, match) -> list:
     """--adversaries as labels: a JSON list keeps spaces, commas and types (its values are
     matched as the objects they are), else comma-separated text."""
-    from rescon.errors import GraphInputError
+    from rescon.errors import GraphInputError, refuse_deep_nesting
     from rescon.io import LabelMatcher
 
     if not text.lstrip().startswith("["):
         tokens = [t.strip() for t in text.split(",") if t.strip()]
         return [match.find(t, "--adversaries") for t in tokens]
     try:
-        items = json.loads(text)
+        with refuse_deep_nesting("--adversaries"):
+            items = json.loads(text)
     except json.JSONDecodeError as exc:
         raise GraphInputError(f"--adversaries: not a valid JSON list ({exc.msg})") from None
     if not isinstance(items, list) or not all(
@@ -169,10 +170,10 @@ def _adversary_labels(text: str, net, match) -> list:
 
 
 def _read_init(path: str, match) -> dict:
-    from rescon.errors import GraphInputError
+    from rescon.errors import GraphInputError, refuse_deep_nesting
 
     try:
-        with open(path, encoding="utf-8") as fh:
+        with open(path, encoding="utf-8") as fh, refuse_deep_nesting(f"--init {path}"):
             data = json.load(fh)
     except json.JSONDecodeError as exc:
         raise GraphInputError(

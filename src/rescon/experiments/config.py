@@ -63,7 +63,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from rescon.errors import GraphInputError, require
+from rescon.errors import GraphInputError, refuse_deep_nesting, require
 
 __all__ = [
     "ALGORITHMS",
@@ -404,7 +404,9 @@ def load_config(path: str | Path) -> SweepConfig:
 
 def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
     """Validate a sweep config given as YAML text (see :func:`load_config`)."""
-    data, doc = _load_yaml(text, source)
+    # composing and building the document both recurse once per level of nesting
+    with refuse_deep_nesting(source):
+        data, doc = _load_yaml(text, source)
     if not isinstance(data, dict):
         raise doc.error((), "the config must be a mapping of keys to values")
     _unknown_keys(doc, (), data, _TOP_KEYS)

@@ -355,7 +355,7 @@ def _previous_outputs(out: Path) -> set[str]:
     try:
         old = json.loads((out / "report.json").read_text(encoding="utf-8"))
         listed = {f for c in old["claims"] for f in (*c["figures"], *c["graphs"])}
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, KeyError, TypeError, RecursionError):
         return set()
     return {f for f in listed if isinstance(f, str) and _OWN_OUTPUT.fullmatch(f)}
 
