@@ -834,6 +834,25 @@ def test_ambiguous_or_conflicting_declarations_are_refused(tmp_path, name, conte
         read_graph(p)
 
 
+@pytest.mark.parametrize(
+    ("edge", "missing"),
+    [('<edge target="a"/>', "source"), ('<edge source="a"/>', "target")],
+    ids=["no-source", "no-target"],
+)
+def test_graphml_edge_without_an_endpoint_is_refused(tmp_path, edge, missing):
+    """A GraphML <edge> without its source (or target) is an error naming the file and
+    the missing endpoint, not an edge to a node named 'None' mentioned only in a note."""
+    p = tmp_path / "e.graphml"
+    p.write_text(
+        '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+        '<graph edgedefault="undirected"><node id="a"/><node id="b"/>'
+        f'<edge source="a" target="b"/>{edge}</graph></graphml>'
+    )
+    with pytest.raises(GraphInputError, match=f"edge #1 .*has no '{missing}'") as info:
+        read_graph(p)
+    assert str(p) in str(info.value)
+
+
 def test_a_node_declared_twice_alike_is_merged_with_a_note(tmp_path):
     """Two identical declarations of one node are harmless: merged, with a note."""
     p = tmp_path / "ok.json"

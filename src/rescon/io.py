@@ -192,6 +192,17 @@ def _read_graphml(data: bytes, path: Path):
 
     import networkx as nx
 
+    # networkx reads a missing endpoint as the node "None" (str(None)), which would only
+    # show up in a note on undeclared endpoints
+    ns = GraphMLReader.NS_GRAPHML
+    first = root.find(f"{{{ns}}}graph")
+    for k, ed in enumerate([] if first is None else first.iter(f"{{{ns}}}edge")):
+        for end, other in (("source", "target"), ("target", "source")):
+            if ed.get(end) is None:
+                known = f" ({other} {ed.get(other)!r})" if ed.get(other) is not None else ""
+                raise GraphInputError(
+                    f"{path}: edge #{k}{known} of the GraphML file has no '{end}'"
+                )
     # force_multigraph keeps parallel edges so that as_network can count them in its note
     reader = _TreeReader(node_type=str, force_multigraph=True)
     try:
@@ -200,7 +211,6 @@ def _read_graphml(data: bytes, path: Path):
         raise GraphInputError(f"{path}: invalid GraphML: {exc}") from None
     if not graphs:
         raise GraphInputError(f"{path}: no <graph> element in the GraphML file")
-    first = root.find(f"{{{reader.NS_GRAPHML}}}graph")
     if first is not None and first.get("edgedefault") not in (None, "directed", "undirected"):
         # networkx reads any other value (even "Directed") as undirected
         raise GraphInputError(
