@@ -168,6 +168,41 @@ def test_csv_edgelist_with_header(tmp_path):
     assert net.labels == ("a", "b", "c")
 
 
+@pytest.mark.parametrize(
+    ("row", "column"), [(",c", 1), ("d,", 2), ('"",c', 1)], ids=["first", "second", "quoted"]
+)
+def test_csv_edgelist_row_with_an_empty_cell_is_refused(tmp_path, row, column):
+    """A CSV edge-list row with an empty endpoint (",c", "d,") is an error naming the file,
+    the line and the column: an empty label is not a node, and the row is no isolated
+    node of its other cell either."""
+    p = tmp_path / "e.csv"
+    p.write_text(f"source,target\na,b\n{row}\nb,c\n")
+    with pytest.raises(GraphInputError, match=f"line 3: column {column} is empty") as info:
+        read_graph(p)
+    assert str(p) in str(info.value)
+
+
+def test_csv_edgelist_one_cell_line_and_empty_extra_columns_still_read(tmp_path):
+    """A CSV line with one label still declares an isolated node, and empty cells after
+    the two endpoints ("a,b,") are neither an error nor an extra-columns note."""
+    p = tmp_path / "e.csv"
+    p.write_text("source,target\na,b,\nd\nb,c\n")
+    net = read_graph(p)
+    assert net.labels == ("a", "b", "d", "c") and net.n_edges == 2
+    assert net.in_degree.tolist() == [1, 2, 0, 1]
+    assert not any("extra columns" in x for x in net.notes)
+
+
+def test_whitespace_edgelist_has_no_empty_labels(tmp_path):
+    """In a whitespace edge list a run of spaces or tabs is one separator, so leading,
+    trailing or doubled whitespace never makes an empty label: "\tc" and "d " are the
+    one-token lines of isolated nodes, "a \t b" the edge a-b."""
+    p = tmp_path / "e.tsv"
+    p.write_text("a \t b\n\tc\nd \n")
+    net = read_graph(p)
+    assert net.labels == ("a", "b", "c", "d") and net.n_edges == 1
+
+
 def test_self_loops_and_duplicates_are_noted(tmp_path):
     """Self-loops and duplicate edges are ignored with a note, in every reader."""
     p = tmp_path / "g.edgelist"

@@ -20,7 +20,8 @@ format       extensions                      notes
 ``edgelist`` ``.edgelist``, ``.edges``,      one ``u v`` per line (``u,v`` in ``.csv``),
              ``.txt``, ``.tsv``, ``.csv``    ``#`` starts a comment, a line with one token
                                              declares an isolated node, further columns
-                                             (weights) are ignored. Labels are strings.
+                                             (weights) are ignored. Labels are strings;
+                                             an empty CSV cell (``,c``) is an error.
                                              ``u v`` means ``u -> v`` when directed.
 ============ =============================== ==============================================
 
@@ -452,7 +453,21 @@ def _read_edgelist(
             first = tuple(c.strip().lower() for c in rows[0][1][:2])
             if first in _EDGE_HEADERS:
                 rows = rows[1:]
-        tokens_iter = ((ln, [c.strip() for c in row if c.strip() != ""]) for ln, row in rows)
+
+        def csv_tokens():
+            for ln, row in rows:
+                cells = [c.strip() for c in row]
+                for col, cell in enumerate(cells[:2], 1):
+                    if not cell:
+                        # ",c" is no isolated node c: the row lost its other endpoint
+                        raise GraphInputError(
+                            f"{path}: line {ln}: column {col} is empty; an empty label is "
+                            "not a node (a line with one label declares an isolated node)"
+                        )
+                # empty extra columns ("a,b,") are no weights worth a note
+                yield ln, cells[:2] + [c for c in cells[2:] if c]
+
+        tokens_iter = csv_tokens()
     else:
 
         def gen():
