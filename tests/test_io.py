@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 from pathlib import Path
@@ -555,6 +556,36 @@ def test_write_into_a_missing_folder_names_the_file_asked_for(tmp_path):
     with pytest.raises(OSError) as info:
         write_graph(colored_graph(), p)
     assert info.value.filename == str(p)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs Linux's /dev/full")
+def test_atomic_write_on_a_full_device_names_the_file(tmp_path):
+    """A write that fails for want of space (/dev/full, written in place, or through a
+    link to it) raises an OSError whose filename is the path asked for: the error alone
+    names no file."""
+    from rescon.io import atomic_write
+
+    link = tmp_path / "full.csv"
+    link.symlink_to("/dev/full")
+    for path in ("/dev/full", link):
+        with pytest.raises(OSError) as info:
+            atomic_write(path, b"x" * 10_000)
+        assert info.value.errno == errno.ENOSPC and info.value.filename == os.fspath(path)
+
+
+def test_failed_replace_names_the_file_not_the_temporary_one(tmp_path, monkeypatch):
+    """When moving the temporary file into place fails, the error names the target (and
+    only it), not the hidden temporary file, and keeps its type."""
+    p = tmp_path / "g.graphml"
+
+    def deny(src, dst):
+        raise PermissionError(errno.EACCES, "Permission denied", src, dst)
+
+    monkeypatch.setattr(os, "replace", deny)
+    with pytest.raises(PermissionError) as info:
+        write_graph(colored_graph(), p)
+    assert info.value.filename == str(p) and info.value.filename2 is None
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_cli_write_into_a_missing_folder_is_one_line_exit_2(tmp_path, capsys):

@@ -822,14 +822,24 @@ def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
     stdout or stderr (``/dev/stdout``, whether a pipe or a redirected file) is written
     through its descriptor after what was printed, any other device, FIFO or path into
     /dev or /proc is written in place, an existing file keeps its mode and a new one gets
-    the umask's. A directory at ``path`` is an error naming ``path``."""
-    path = Path(path)
+    the umask's. A directory at ``path`` is an error naming ``path``, and so is any other
+    ``OSError`` with an errno (a full disk, a symlink loop): its ``filename`` is ``path``."""
+    try:
+        _write_atomically(Path(path), payload)
+    except OSError as exc:
+        if exc.errno is None:
+            raise  # no errno to rebuild it from (and its message says what it says)
+        # name the file the caller asked for: not the temporary file beside it or the
+        # target of a link, and not nothing (a full disk or device names no file); the
+        # errno picks the same subclass (PermissionError, BrokenPipeError, ...)
+        raise OSError(exc.errno, exc.strerror, os.fspath(path)) from None
+
+
+def _write_atomically(path: Path, payload: bytes) -> None:
     try:
         st: os.stat_result | None = os.stat(path)  # follows links, /proc/self/fd/N too
     except FileNotFoundError:
         st = None  # a new file, or a link to one
-    except OSError as exc:  # e.g. a symlink loop
-        raise OSError(exc.errno, exc.strerror, str(path)) from None
     if st is not None and stat.S_ISDIR(st.st_mode):
         raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", str(path))
     if st is not None and _to_std_stream(st, payload):
@@ -847,11 +857,7 @@ def atomic_write(path: str | os.PathLike, payload: bytes) -> None:
     os.umask(umask)
     mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~umask
     directory = path.parent if str(path.parent) else Path(".")
-    try:
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as exc:
-        # name the file the user asked for, not the temporary one next to it
-        raise OSError(exc.errno, exc.strerror, str(path)) from None
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(payload)

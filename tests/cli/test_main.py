@@ -63,6 +63,37 @@ def test_oserror_becomes_one_line_exit_2(monkeypatch, capsys):
     assert "/root/out.json" in err and "Permission denied" in err
 
 
+def test_oserror_without_a_file_name_is_its_reason_alone(monkeypatch, capsys):
+    """An OSError that names no file is printed as its reason, without the empty name of
+    'error:: reason'."""
+    import rescon.cli.robustness as mod
+
+    def boom(args):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(mod, "run", boom)
+    assert cli_main.main(["robustness", "x.graphml"]) == 2
+    assert capsys.readouterr().err == "rescon robustness: error: No space left on device\n"
+
+
+def test_oserror_on_a_flag_s_file_names_the_flag(monkeypatch, capsys):
+    """An OSError on the file an option gave (the same path, spelt differently) names the
+    option and the path as typed; on another file, the path alone."""
+    import rescon.cli.simulate as mod
+
+    def boom(args):
+        raise OSError(28, "No space left on device", "out/./traj.csv")
+
+    monkeypatch.setattr(mod, "run", boom)
+    argv = ["simulate", "g.graphml", "--F", "1", "--save", "out/traj.csv"]
+    assert cli_main.main(argv) == 2
+    err = capsys.readouterr().err
+    assert err == "rescon simulate: error: --save 'out/traj.csv': No space left on device\n"
+    assert cli_main.main([*argv[:-1], "other.csv"]) == 2
+    err = capsys.readouterr().err
+    assert err == "rescon simulate: error: 'out/./traj.csv': No space left on device\n"
+
+
 def test_cli_import_stays_light():
     """Building the parser (every subcommand registered) imports no heavy dependency, so
     that ``rescon ... --help`` and short commands start fast."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 
 import networkx as nx
 import pytest
@@ -401,3 +402,17 @@ def test_save_to_a_csv_like_name_still_writes(capsys, graph_file, tmp_path, name
     assert code == 0
     assert target.read_text().splitlines()[0].startswith("step,")
     assert len(target.read_text().splitlines()) == 5
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs Linux's /dev/full")
+@pytest.mark.parametrize("flag, name", [("--save", "/dev/full"), ("--plot", "full.png")])
+def test_a_write_on_a_full_device_names_the_flag_and_path(capsys, graph_file, tmp_path, flag, name):
+    """An OSError while writing an output (here ENOSPC from /dev/full, reached through a
+    link for the figure) is one line naming the flag and the path, exit 2; not the empty
+    file name of 'error:: No space left on device'."""
+    if name != "/dev/full":
+        (tmp_path / name).symlink_to("/dev/full")
+        name = str(tmp_path / name)
+    code, _, err = run_cli(capsys, graph_file, "--F", "1", "--adversaries", "n0", flag, name)
+    assert code == 2
+    assert err == f"rescon simulate: error: {flag} {name!r}: No space left on device\n"

@@ -2,8 +2,9 @@
 
 Each subcommand lives in its own module ``rescon.cli.<name>`` exposing
 ``register(subparsers)`` (adds its parser; must import nothing heavy) and
-``run(args) -> int``. Errors rescon raises on purpose, and unreadable files, become one line
-on stderr and exit code 2; a failed claim or check is the command's own non-zero code.
+``run(args) -> int``. Errors rescon raises on purpose, and files that cannot be read or
+written (named with the flag that gave them), become one line on stderr and exit code 2; a
+failed claim or check is the command's own non-zero code.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from pathlib import Path
 
 from rescon import __version__
 
@@ -54,19 +56,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _os_error(exc: OSError, parser: argparse.ArgumentParser, args: argparse.Namespace) -> str:
+    """An OSError as ``--flag 'path': reason`` when it names the file a flag gave (say
+    ``--save``, on a full disk), ``'path': reason`` for any other file, and the bare reason
+    when it names none."""
+    reason = exc.strerror or str(exc)
+    if not exc.filename:
+        return reason
+    name = str(exc.filename)
+    for action in parser._actions:
+        value = getattr(args, action.dest, None)
+        if action.option_strings and isinstance(value, str) and value and Path(value) == Path(name):
+            return f"{action.option_strings[-1]} {value!r}: {reason}"
+    return f"{name!r}: {reason}"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the process exit code."""
     from rescon.errors import ResconError
 
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    sub_parser = sub.choices.get(args.command) or parser
     if extra:
         # argparse reports unknown flags from the top parser, whose --help does not list the
         # subcommand's flags: report them from the subcommand's parser instead
-        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-        (sub.choices.get(args.command) or parser).error(
-            f"unrecognized arguments: {' '.join(extra)}"
-        )
+        sub_parser.error(f"unrecognized arguments: {' '.join(extra)}")
     if args.command is None:
         parser.print_help()
         return 2
@@ -80,8 +96,7 @@ def main(argv: list[str] | None = None) -> int:
         sys.stderr.close()
         return 141
     except OSError as exc:
-        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
-        print(f"rescon {args.command}: error:{where}: {exc.strerror or exc}", file=sys.stderr)
+        print(f"rescon {args.command}: error: {_os_error(exc, sub_parser, args)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"rescon {args.command}: interrupted", file=sys.stderr)
