@@ -179,11 +179,13 @@ def test_check_json_and_certificate_verifies(tmp_path, capsys):
 
 
 def test_check_holds_json(tmp_path, capsys):
-    """A check that holds prints holds true, certificate null, exit 0."""
+    """A check that holds prints holds true, certificate null, exit 0; a mono check prints
+    null for the r and s it does not have (r used to read 1)."""
     code, out, _ = run_cli(capsys, k5(tmp_path, 5), "--check", "mono", "--json")
     assert code == 0
     d = json.loads(out)
     assert d["holds"] is True and d["certificate"] is None
+    assert d["r"] is None and d["s"] is None  # mono-chromatic robustness has neither
 
 
 @pytest.mark.parametrize(

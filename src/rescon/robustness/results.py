@@ -97,7 +97,7 @@ class CheckResult:
             "holds": self.holds,
             "certificate": None if self.certificate is None else self.certificate.to_dict(),
             "notion": self.notion.value,
-            "r": self.r,
+            "r": self.r if self.notion.uses_r else None,
             "s": self.s if self.notion.uses_s else None,
             "proven": self.proven,
             "method": self.method,
