@@ -194,3 +194,30 @@ def test_other_schema_version_needs_force_new(tmp_path):
     assert _digest(path) == before
     assert _run(path, force_new=True).replaced
     assert probe(path).meta["schema_version"] == str(SCHEMA_VERSION)
+
+
+@pytest.mark.parametrize(
+    "params,must",
+    [
+        ("{not json", "is not JSON"),
+        ("[1, 2]", "is not a JSON object"),
+        ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
+    ],
+)
+def test_a_hand_edited_params_cell_is_a_one_line_error(tmp_path, params, must):
+    """load_results on a database whose params column was edited into bad JSON, a
+    non-object or deeply nested lists: a one-line error naming the database and the task,
+    not a traceback."""
+    from rescon.errors import GraphInputError
+
+    path = tmp_path / "r.sqlite"
+    _run(path)
+    con = sqlite3.connect(path)
+    with con:
+        key = con.execute("SELECT task_key FROM tasks ORDER BY rowid LIMIT 1").fetchone()[0]
+        con.execute("UPDATE tasks SET params = ? WHERE task_key = ?", (params, key))
+    con.close()
+    with pytest.raises(GraphInputError) as info:
+        views.load_results(path)
+    assert must in str(info.value) and f"task {key}" in str(info.value)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)

@@ -32,7 +32,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from rescon.errors import GraphInputError, require
+from rescon.errors import GraphInputError, refuse_deep_nesting, require
 from rescon.robustness.results import FIGURES
 
 __all__ = [
@@ -77,6 +77,22 @@ COLORED_GRAPH_COLUMNS = frozenset(
 )
 
 
+def _params(db: Any, task: Any, text: Any) -> dict:
+    """The family parameters of one task (a JSON object written by the sweep); a database
+    edited by hand gets a one-line error naming it and the task."""
+    where = f"{db}: task {task}, column params"
+    try:
+        with refuse_deep_nesting(where):
+            params = json.loads(text)
+    except GraphInputError:
+        raise
+    except (TypeError, ValueError) as exc:
+        raise GraphInputError(f"{where} is not JSON ({exc})") from None
+    if not isinstance(params, dict):
+        raise GraphInputError(f"{where} is not a JSON object")
+    return params
+
+
 def load_results(db: str | Path, *, errors: bool = False, unbounded: str = "cap"):
     """All rows of a sweep database as a :class:`pandas.DataFrame`.
 
@@ -109,7 +125,7 @@ def load_results(db: str | Path, *, errors: bool = False, unbounded: str = "cap"
         con.close()
     if not errors:
         df = df[df["error"].isna()].reset_index(drop=True)
-    params = [json.loads(p) for p in df["params"]] if len(df) else []
+    params = [_params(db, k, p) for k, p in zip(df["task_key"], df["params"], strict=True)]
     names: list[str] = sorted({k for p in params for k in p})
     for name in names:
         col = name if name not in df.columns else f"param_{name}"
