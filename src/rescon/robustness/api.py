@@ -20,8 +20,9 @@ Methods
     G(28, 0.7) CP-SAT proved no figure in 60 s, the exact report takes about 20 s (n = 30:
     about 90 s and 1.2 GiB). Past that, ``"milp"`` on dense graphs, where the LP
     relaxation does the work (classic max r of G(40, 0.7): HiGHS 6-10 s, CP-SAT 18-21 s at
-    its dense-graph linearization level; 60 s reports, 3 colors: classic F_total bounds
-    [8, 9] against [6, 10], and at G(80, 0.5) classic max r >= 16 against >= 13), and
+    its dense-graph linearization level; 60 s reports, 3 random colors, seed 1: G(40, 0.7)
+    classic max r proven 14 against [13, 14], G(80, 0.5) classic max r >= 15 and F_total
+    >= 8 against >= 13 and >= 6), and
     ``"cpsat"`` on the others, where it is several times faster (G(40, 0.3): 1.5 s against
     6.6 s; random 10-regular n = 100: about 2.5 s).
     If the CP-SAT backend cannot be imported, ``"exact"`` as long as the graph is within
