@@ -607,7 +607,12 @@ def test_figure_human_output_names_what_the_pair_breaks(capsys):
     assert out.splitlines()[0].endswith("colored F_total = 3")
     assert "pair breaking (5, 5)-robustness with coloring:" in out
     code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "classic_s", "--r", 1)
-    assert "classic max s at r = 1 = 6" in out and "pair breaking (1, 7)-robustness:" in out
+    assert "classic max s (at r = 1) = 6" in out and "pair breaking (1, 7)-robustness:" in out
+    code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "classic_s", "--json")
+    d = json.loads(out)
+    assert (d["value"], d["r"]) == (2, 2)  # at the max r, which the JSON names
+    code, out, _ = run_cli(capsys, EXAMPLE, "--figure", "classic_s")
+    assert "classic max s (at r = 2) = 2" in out and "pair breaking (2, 3)-robustness:" in out
 
 
 def test_figure_time_limited_gives_bounds_with_a_note(monkeypatch, capsys):

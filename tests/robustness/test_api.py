@@ -389,3 +389,35 @@ def test_robustness_figure_bad_input(name, kw, must):
     is an error naming it."""
     with pytest.raises(GraphInputError, match=must):
         api.robustness_figure(nx.cycle_graph(5), name, **kw)
+
+
+def test_robustness_figure_classic_s_on_the_exact_engine_ignores_a_short_limit():
+    """The exact engine always proves, so classic_s on a small graph comes out proven
+    however short the time limit (it used to give [0, None] once the limit was shorter
+    than the max-r pass)."""
+    G = nx.cycle_graph(8)
+    nx.set_node_attributes(G, {v: v % 3 for v in G}, "color")
+    want = api.robustness_report(G).classic_s
+    got = api.robustness_figure(G, "classic_s", time_limit=1e-6)
+    assert got.proven and got.value == want.value
+
+
+def test_classic_s_without_a_proven_max_r_says_why(monkeypatch):
+    """When max r is left open, classic_s is [0, None] with the report's note; at a
+    proven max r of 0 it is unbounded with the r = 0 note; otherwise the r used comes
+    back."""
+    from rescon.robustness.results import S_AT_R0_NOTE, S_WITHOUT_R_NOTE, Figure
+
+    net = as_network(nx.circulant_graph(30, [1, 2, 3]))
+    monkeypatch.setattr(api, "max_r", lambda *a, **k: Figure.bounds(1, 3))
+    fig, r, notes = api._classic_s_figure(net, None, method="cpsat", time_limit=5)
+    assert (fig.lower, fig.upper, fig.proven, r, notes) == (
+        0,
+        None,
+        False,
+        None,
+        [S_WITHOUT_R_NOTE],
+    )
+    monkeypatch.setattr(api, "max_r", lambda *a, **k: Figure.exact(0))
+    fig, r, notes = api._classic_s_figure(net, None, method="cpsat", time_limit=5)
+    assert fig.unbounded and r == 0 and notes == [S_AT_R0_NOTE]

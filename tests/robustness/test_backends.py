@@ -813,8 +813,9 @@ def test_a_hard_figure_does_not_starve_the_easy_ones_under_a_time_limit():
     second it is given on classic (r, s) questions (classic s and F_total) and answers every
     other question exactly and at once still leaves classic r and every colored figure
     proven, with the values of the exact engine; the classic (r, s) figures come out as
-    bounds that contain the exact ones. (The report used to give the hard figures all the
-    time, so the colored ones, searched last, stayed open.)"""
+    bounds that contain the exact ones, and the whole limit is used. (The report used to
+    give the hard figures all the time, so the colored ones, searched last, stayed
+    open.)"""
     from rescon.robustness import _ip_common as ipc
 
     G = nx.circulant_graph(12, [1, 2, 3])
@@ -834,6 +835,7 @@ def test_a_hard_figure_does_not_starve_the_easy_ones_under_a_time_limit():
     rep = ipc.build_report(net, method="test", decide=decide, pairs=[], clock=clock, progress=False)
     truth = exact.report(net)
     assert hard and 0 < max(hard) < 100.0  # the hard questions ran out of their own slices
+    assert clock.left() < 1.0  # later passes gave the open figures what the first left
     for name in ("classic_r", "colored_r", "colored_F_total", "colored_F_local"):
         fig, want = getattr(rep, name), getattr(truth, name)
         assert fig.proven and fig.value == want.value, name
@@ -868,3 +870,30 @@ def test_classic_F_total_lower_bound_from_an_unproven_max_s():
     assert not rep.classic_s.proven and rep.classic_s.lower == 3
     assert rep.classic_F_local.value == 1
     assert rep.classic_F_total.lower == 2 and rep.colored_F_total.lower >= 2
+
+
+def test_report_bounds_carry_between_figures_and_two_colors_share_r():
+    """Under a time limit, a proven F_total raises classic max r's lower bound to
+    F_total + 1 ((F+1, F+1)-robust implies (F+1)-robust) when r's own proofs fail; with two
+    colors r with coloring is classic r (no node can see three colors), so it is never
+    searched and equals the classic figure."""
+    from rescon.robustness import _ip_common as ipc
+
+    G = nx.circulant_graph(12, [1, 2, 3, 4])  # max r = 4, F_total = 3
+    nx.set_node_attributes(G, {v: v % 2 for v in G}, "color")
+    net = as_network(G)
+    clock = _VirtualClock(100.0)
+    asked = []
+
+    def decide(notion, r, s, seconds, hint):
+        asked.append(notion)
+        if notion is Notion.CLASSIC_R:
+            clock.now[0] += seconds  # r's proofs always run out of time
+            return ipc.UNKNOWN, None
+        clock.now[0] += 0.01
+        return _exact_answer(net, notion, r, s)
+
+    rep = ipc.build_report(net, method="test", decide=decide, pairs=[], clock=clock, progress=False)
+    assert rep.classic_F_total.proven and rep.classic_F_total.value == 3
+    assert rep.classic_r.lower == 4  # from F_total, not from any proof of r
+    assert rep.colored_r == rep.classic_r and Notion.COLORED_R not in asked

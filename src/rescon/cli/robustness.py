@@ -246,13 +246,21 @@ def _run_figure(args, net) -> int:
 
     method = api.resolve_method(args.method, net)
     t0 = time.perf_counter()
+    r = args.r
+    s_notes: list[str] = []
     with graceful() as stopped:
-        fig = api.robustness_figure(
-            net, args.figure, r=args.r, method=args.method, time_limit=args.time_limit
-        )
+        if args.figure == "classic_s":
+            # through the helper that also says at which r max s was taken
+            fig, r, s_notes = api._classic_s_figure(
+                net, args.r, method=args.method, time_limit=args.time_limit
+            )
+        else:
+            fig = api.robustness_figure(
+                net, args.figure, method=args.method, time_limit=args.time_limit
+            )
     seconds = time.perf_counter() - t0
-    notes = list(net.notes)
-    if not fig.proven:
+    notes = [*net.notes, *s_notes]
+    if not fig.proven and not s_notes:
         notes.append(
             "interrupted (Ctrl-C)"
             if stopped.interrupted
@@ -262,12 +270,12 @@ def _run_figure(args, net) -> int:
         )
     if args.json:
         out = {"figure": args.figure, **fig.to_dict()}
-        if args.r is not None:
-            out["r"] = args.r
+        if args.figure == "classic_s":
+            out["r"] = r  # the r max s was taken at (null: max r not proven)
         out.update(method=method, seconds=seconds, notes=notes)
         print_json(out)
     else:
-        print(format_figure(args.figure, fig, source=args.file, r=args.r))
+        print(format_figure(args.figure, fig, source=args.file, r=r))
         print(f"method: {method}, {_secs(seconds)}")
         if notes:
             print("notes: " + "; ".join(notes))
@@ -276,7 +284,7 @@ def _run_figure(args, net) -> int:
             net,
             fig.certificate,
             args.plot,
-            f"{os.path.basename(args.file) or args.file}: {_figure_title(args.figure, args.r)} "
+            f"{os.path.basename(args.file) or args.file}: {_figure_title(args.figure, r)} "
             f"= {_fig(fig, kind=_kind(args.figure))}",
         )
     return 0
@@ -288,7 +296,7 @@ def _kind(figure: str) -> str:
 
 def _figure_title(figure: str, r: int | None) -> str:
     side, what = figure.split("_", 1)
-    at = (" at max r" if r is None else f" at r = {r}") if figure == "classic_s" else ""
+    at = (" (at max r)" if r is None else f" (at r = {r})") if figure == "classic_s" else ""
     return f"{side} {'max ' + what if what in ('r', 's') else what}{at}"
 
 

@@ -62,6 +62,8 @@ from rescon.errors import SolverError
 from rescon.network import Network
 from rescon.robustness.notions import Notion, pair_violates
 from rescon.robustness.results import (
+    S_AT_R0_NOTE,
+    S_WITHOUT_R_NOTE,
     SINGLE_NODE_NOTE,
     Certificate,
     Figure,
@@ -968,6 +970,12 @@ def build_report(
     # at most four colors: split them into two pairs (SPEC §2, Theorem 4)
     mono: bool | None = False if net.n_colors <= 4 else None
 
+    # With at most two colors no node sees three colors, so r with coloring is classic r;
+    # with one color (r, s) with coloring is classic (r, s) too (SPEC §2)
+    twins = {"colored_r", "colored_F"} if net.n_colors == 1 else set()
+    if net.n_colors == 2:
+        twins = {"colored_r"}
+
     def lower(name: str, *known: int) -> int:
         prev = figs.get(name)
         return max(known if prev is None else (*known, prev.lower))
@@ -978,20 +986,32 @@ def build_report(
         def open_(name: str) -> bool:
             return name not in figs or not figs[name].proven
 
+        def runs(name: str) -> bool:
+            """Whether the pass still has to search ``name`` (max s only at a proven max
+            r >= 1; the colored twins that equal a classic figure never)."""
+            if name == "classic_s":
+                r_fig = figs.get("classic_r")
+                return open_(name) and (r_fig is None or (r_fig.proven and bool(r_fig.value)))
+            if name in twins:
+                return False
+            return open_(name)
+
         def fclock(name: str) -> Clock:
             # an even share of the pass for each search still to run; what a search
             # leaves unused goes to the ones after it
-            k = sum(open_(x) for x in _REPORT_SEARCHES[_REPORT_SEARCHES.index(name) :])
+            k = sum(runs(x) for x in _REPORT_SEARCHES[_REPORT_SEARCHES.index(name) :])
             left = pclock.left()
             return pclock.slice(None if left is None else left / max(1, k))
 
         if open_("classic_r"):
+            # F_total + 1 <= max r: (F+1, F+1)-robust implies (F+1)-robust
+            prev_F = figs["classic_F"].lower + 1 if "classic_F" in figs else 0
             figs["classic_r"], _ = search_figure(
                 gd,
                 "classic_r",
                 decide,
                 pool,
-                lo=lower("classic_r", lo_r),
+                lo=lower("classic_r", lo_r, prev_F),
                 top=n,
                 steps_left=6,
                 probe=PROBE_SECONDS if more else None,
@@ -1044,7 +1064,9 @@ def build_report(
             )
 
         # ---- mono-chromatic robust = colored max r unbounded
-        if open_("colored_r"):
+        if "colored_r" in twins:
+            figs["colored_r"] = figs["classic_r"]
+        elif open_("colored_r"):
             figs["colored_r"], _ = search_figure(
                 gd,
                 "colored_r",
@@ -1072,7 +1094,9 @@ def build_report(
         # coloring); the same lemma holds with coloring: drop X (one color) from a
         # violating pair and its nodes see <= 2F outside and <= 2 colors, breaking
         # (2F+1)-robustness with coloring
-        if open_("colored_F"):
+        if "colored_F" in twins:
+            figs["colored_F"] = figs["classic_F"]
+        elif open_("colored_F"):
             figs["colored_F"], _ = search_figure(
                 gd,
                 "colored_F",
@@ -1098,13 +1122,18 @@ def build_report(
         # pass gives what is left to the figures still open, in the same order.
         left = clock.left()
         one_pass(clock.slice(None if left is None else FIRST_PASS_SHARE * left))
-        if not clock.expired() and not all(f.proven for f in figs.values()):
+        # more passes while time is left: a search that gave up early (a failed proof
+        # ends it with part of its share unused), or one whose bound another figure
+        # raised, gets a fresh share of the rest
+        for _ in range(MAX_REPORT_PASSES - 1):
+            if clock.expired() or all(f.proven for f in figs.values()):
+                break
             one_pass(clock)
     classic_r = figs["classic_r"]
     if classic_r.proven and classic_r.value == 0:
-        notes.append("classic s is taken at r = 0, where every node counts, so it is unbounded")
+        notes.append(S_AT_R0_NOTE)
     elif not classic_r.proven:
-        notes.append("classic s is unknown because max r is not proven")
+        notes.append(S_WITHOUT_R_NOTE)
     return done(
         classic_r=classic_r,
         classic_s=figs["classic_s"],
@@ -1122,6 +1151,9 @@ _REPORT_SEARCHES = ("classic_r", "classic_s", "classic_F", "colored_r", "colored
 
 #: share of a report's time limit that its first pass spreads over the searches
 FIRST_PASS_SHARE = 0.5
+
+#: passes of a time-limited report at most (later ones share what the earlier ones left)
+MAX_REPORT_PASSES = 6
 
 
 def _probe_colored_top(

@@ -53,6 +53,8 @@ from rescon.robustness.notions import (
 )
 from rescon.robustness.results import (
     FIGURES,
+    S_AT_R0_NOTE,
+    S_WITHOUT_R_NOTE,
     Certificate,
     CheckResult,
     Figure,
@@ -545,17 +547,29 @@ def robustness_figure(
         return f_total(net, time_limit=time_limit, **opts)
     if kind == "F_local":
         return f_local(net, time_limit=time_limit, **opts)
+    return _classic_s_figure(net, r, method=method, time_limit=time_limit)[0]
+
+
+def _classic_s_figure(
+    net: Network, r: int | None, *, method: str, time_limit: float | None
+) -> tuple[Figure, int | None, list[str]]:
+    """``(figure, r, notes)``: classic max s at ``r``, or at the max r when ``r`` is None
+    (the r used is returned: None when that max r is not proven, and the notes say why
+    max s is then unknown, as the report does)."""
     if net.n == 1:
-        return robustness_report(net, method=method).classic_s  # its single-node convention
-    deadline = None if time_limit is None else time.perf_counter() + time_limit
+        return robustness_report(net, method=method).classic_s, None, []  # single node
+    opts: dict[str, Any] = dict(colored=False, method=method)
+    exact = resolve_method(method, net) == "exact"
+    deadline = None if time_limit is None or exact else time.perf_counter() + time_limit
     if r is None:
         fig = max_r(net, time_limit=time_limit, **opts)
         if not fig.proven or fig.value is None:  # (classic r is finite for n >= 2)
-            return Figure.bounds(0, None)
+            return Figure.bounds(0, None), None, [S_WITHOUT_R_NOTE]
         if fig.value == 0:
-            return Figure.exact(None)  # at r = 0 every node counts (as in the report)
+            return Figure.exact(None), 0, [S_AT_R0_NOTE]
         r = fig.value
     left = None if deadline is None else deadline - time.perf_counter()
-    if left is not None and left <= 0:  # max r took the whole time limit
-        return Figure.bounds(0, None)
-    return max_s(net, r, time_limit=left, **opts)
+    if left is not None and left <= 0:
+        # max r took the whole limit; (r, 1) is r-robustness, proven
+        return Figure.bounds(1, None), r, []
+    return max_s(net, r, time_limit=None if exact else left, **opts), r, []

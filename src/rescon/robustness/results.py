@@ -166,6 +166,10 @@ class Figure:
         return d
 
 
+#: Notes of a classic max s that could not be taken at a proven max r >= 1.
+S_WITHOUT_R_NOTE = "classic s is unknown because max r is not proven"
+S_AT_R0_NOTE = "classic s is taken at r = 0, where every node counts, so it is unbounded"
+
 #: The figure attributes of a :class:`RobustnessReport`, classic first (also the figure
 #: columns of the sweep database).
 FIGURES = (
