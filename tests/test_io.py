@@ -1049,3 +1049,21 @@ def test_colors_file_keys_several_labels_print_as_are_ambiguous(tmp_path):
         read_graph(p, colors=c)
     net = read_graph(p, colors={1: "red", "1": "blue"})
     assert net.coloring() == {1: "red", "1": "blue"}
+
+
+def test_output_paths_that_cannot_be_written_are_refused_up_front(tmp_path):
+    """A symlink loop, and a new file where /proc takes none, are one-line errors before
+    the work (they used to fail only at the final write, losing the result); a directory
+    given as a figure path says so rather than complaining about its extension."""
+    from rescon.io import check_output_path
+    from rescon.plotting import check_figure_path
+
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    with pytest.raises(GraphInputError, match="--out .*a'.*symbolic links"):
+        check_output_path(tmp_path / "a", "--out")
+    if os.path.isdir("/proc/self"):
+        with pytest.raises(GraphInputError, match="--out '/proc/rescon-no-such.graphml'"):
+            check_output_path("/proc/rescon-no-such.graphml", "--out")
+    with pytest.raises(GraphInputError, match="is a directory, not a file"):
+        check_figure_path(tmp_path, "--plot")

@@ -787,10 +787,22 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Non
         raise GraphInputError(f"{what} {str(p)!r}: directory {str(parent)!r} does not exist")
     real = Path(os.path.realpath(p))
     try:
-        regular_or_new = stat.S_ISREG(os.stat(p).st_mode)
-    except OSError:
-        regular_or_new = True  # a new file (or a dangling link to one)
-    if not regular_or_new or _is_special(p, real):
+        st: os.stat_result | None = os.stat(p)
+    except FileNotFoundError:
+        st = None  # a new file (or a dangling link to one)
+    except OSError as exc:  # e.g. a symlink loop
+        raise GraphInputError(f"{what} {str(p)!r}: {exc.strerror}") from None
+    if st is not None and (not stat.S_ISREG(st.st_mode) or _is_special(p, real)):
+        return  # a device, a pipe, /dev/stdout...: written in place, never tried
+    if st is None and _is_special(p, real):
+        # a new file under /dev or /proc is created in place (atomic_write does not
+        # rename there): try creating it
+        try:
+            with open(p, "xb"):
+                pass
+        except OSError as exc:
+            raise GraphInputError(f"{what} {str(p)!r}: {exc.strerror}") from None
+        os.unlink(p)
         return
     directory = real.parent if str(real.parent) else Path(".")
     try:

@@ -206,7 +206,7 @@ def test_plot_bins_on_a_text_x_column_says_it_is_ignored(cfg, capsys):
     [
         (["--bins", "1000000000"], "`bins` must be an integer in 1..1000"),
         (["--out", "fig.xyz"], "unknown figure format 'xyz'"),
-        (["--out", "."], "unknown figure format '(no extension)'"),
+        (["--out", "."], "--out '.' is a directory, not a file"),
     ],
 )
 def test_plot_bad_bins_or_figure_path_is_one_line_exit_2(cfg, capsys, extra, message):

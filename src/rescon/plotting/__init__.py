@@ -25,6 +25,8 @@ def check_figure_path(path: str | Path, what: str = "figure file") -> Path:
     a directory, or a missing parent directory. Imports nothing heavy."""
     p = Path(path)
     ext = p.suffix.lower().lstrip(".")
+    if p.is_dir():
+        raise GraphInputError(f"{what} {str(p)!r} is a directory, not a file")
     if ext not in FIGURE_FORMATS:
         raise GraphInputError(
             f"{what} {str(p)!r}: unknown figure format {ext or '(no extension)'!r}; "
