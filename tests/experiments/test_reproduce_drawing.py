@@ -64,6 +64,20 @@ def test_certificate_sides_drawn_as_squares_and_diamonds():
     assert legend[-2:] == ["S1 of the violating pair (2)", "S2 of the violating pair (1)"]
 
 
+def test_certificate_in_its_json_form_is_drawn_like_the_object():
+    """{"S1": [...], "S2": [...]} (what --json prints and verify_certificate takes) marks
+    the same nodes as the Certificate."""
+    from rescon.robustness.results import Certificate
+
+    a = draw_network(_square(), certificate={"S1": [1, 2], "S2": [4]})
+    b = draw_network(_square(), certificate=Certificate.from_labels([1, 2], [4]))
+
+    def marks(ax):
+        return [[tuple(o) for o in c.get_offsets()] for c in ax.collections[-3:]]
+
+    assert marks(a) == marks(b) and [len(m) for m in marks(a)] == [1, 2, 1]
+
+
 @pytest.mark.parametrize(
     "cert,must",
     [
@@ -73,12 +87,34 @@ def test_certificate_sides_drawn_as_squares_and_diamonds():
         (5, "a pair"),
         (([1], 2), "a pair"),
         ("ab", "a pair"),
+        (([1], []), "S2 is empty"),
+        (([[1]], [2]), r"S1 names \[1\], not a node"),
+        ({"S1": [1]}, "a pair"),
     ],
 )
 def test_bad_certificate_is_an_input_error(cert, must):
     """A pair naming an unknown node, overlapping sets or a non-pair: a one-line error."""
     with pytest.raises(ValueError, match=must):
         draw_network(_square(), certificate=cert)
+
+
+def test_directed_edges_are_arrows_and_reciprocal_ones_bend_apart():
+    """A directed network gets one arrow per edge, pointing u -> v (v hears u), and the
+    two edges of a reciprocal pair bend (they used to be one undirected-looking line)."""
+    from matplotlib.patches import FancyArrowPatch
+
+    G = nx.DiGraph([(0, 1), (1, 2), (2, 0), (0, 2)])
+    ax = draw_network(G)
+    arrows = [p for p in ax.patches if isinstance(p, FancyArrowPatch)]
+    assert len(arrows) == 4
+    bends = sorted(a.get_connectionstyle().rad for a in arrows)
+    assert bends == [0.0, 0.0, 0.18, 0.18]
+    ends = {(a._posA_posB[0], a._posA_posB[1]) for a in arrows}
+    from rescon.network import as_network
+    from rescon.plotting.graphs import circular_positions
+
+    pos = circular_positions(as_network(G))
+    assert (pos[0], pos[1]) in ends and (pos[1], pos[0]) not in ends
 
 
 def test_missing_position_is_an_input_error():

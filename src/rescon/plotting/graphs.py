@@ -86,7 +86,8 @@ def draw_network(
     show_labels: bool | None = None,
     certificate: Any = None,
 ):
-    """Draw a network with nodes filled by their color, labels shown and a color legend.
+    """Draw a network with nodes filled by their color, labels shown and a color legend;
+    the edges of a directed network are arrows u -> v (v hears u).
 
     Parameters
     ----------
@@ -160,8 +161,11 @@ def draw_network(
 
         raise GraphInputError(f"`pos` has no position for node {missing[0]!r}")
 
-    segs = [(pos[net.labels[u]], pos[net.labels[v]]) for u, v in net.edge_list()]
-    ax.add_collection(LineCollection(segs, colors="#555555", linewidths=1.2, zorder=1))
+    if net.directed:
+        _draw_arcs(ax, net, pos, node_size)
+    else:
+        segs = [(pos[net.labels[u]], pos[net.labels[v]]) for u, v in net.edge_list()]
+        ax.add_collection(LineCollection(segs, colors="#555555", linewidths=1.2, zorder=1))
     legend = []
     hl = list(highlight_edges or ())
     if hl:
@@ -272,6 +276,33 @@ def draw_network(
     return ax
 
 
+def _draw_arcs(ax: Any, net: Network, pos: Mapping, node_size: float) -> None:
+    """Directed edges as arrows u -> v (v hears u); the two edges of a reciprocal pair
+    bend apart instead of lying on top of each other."""
+    from matplotlib.patches import FancyArrowPatch
+
+    edges = net.edge_list()
+    both = set(edges)
+    # stop the arrow at the marker's rim: its radius in points is sqrt(area) / 2
+    rim = math.sqrt(node_size) / 2 + 1.0
+    for u, v in edges:
+        bend = 0.18 if (v, u) in both else 0.0
+        ax.add_patch(
+            FancyArrowPatch(
+                pos[net.labels[u]],
+                pos[net.labels[v]],
+                arrowstyle="-|>",
+                mutation_scale=10,
+                color="#555555",
+                linewidth=1.0,
+                shrinkA=rim,
+                shrinkB=rim,
+                connectionstyle=f"arc3,rad={bend}",
+                zorder=1,
+            )
+        )
+
+
 def _certificate_sides(net: Network, certificate: Any) -> tuple[set, set]:
     """The two sets of ``certificate`` (a Certificate or a pair of label collections),
     checked: disjoint and made of nodes of ``net``; two empty sets for None."""
@@ -282,21 +313,33 @@ def _certificate_sides(net: Network, certificate: Any) -> tuple[set, set]:
     parts: tuple[Any, ...] = ()
     if hasattr(certificate, "S1") and hasattr(certificate, "S2"):
         parts = (certificate.S1, certificate.S2)
-    elif isinstance(certificate, Iterable) and not isinstance(certificate, str):
+    elif isinstance(certificate, Mapping) and set(certificate) == {"S1", "S2"}:
+        parts = (certificate["S1"], certificate["S2"])  # the JSON form
+    elif isinstance(certificate, Iterable) and not isinstance(certificate, (str, Mapping)):
         parts = tuple(certificate)
     if len(parts) != 2 or not all(
         isinstance(p, Iterable) and not isinstance(p, str) for p in parts
     ):
-        raise GraphInputError("`certificate` must be a Certificate or a pair (S1, S2) of node sets")
+        raise GraphInputError(
+            "`certificate` must be a Certificate, a pair (S1, S2) of node sets or "
+            '{"S1": [...], "S2": [...]}'
+        )
     known = set(net.labels)
     sides = []
     for name, part in zip(("S1", "S2"), parts, strict=True):
         labs = list(part)  # part may be an iterator
-        members = set(labs)
         for lab in labs:
-            if lab not in known:
+            try:
+                ok = lab in known
+            except TypeError:  # unhashable
+                ok = False
+            if not ok:
                 raise GraphInputError(f"`certificate` {name} names {lab!r}, not a node")
-        sides.append(members)
+        if not labs:
+            raise GraphInputError(
+                f"`certificate` {name} is empty; a violating pair has two non-empty sets"
+            )
+        sides.append(set(labs))
     common = sides[0] & sides[1]
     if common:
         raise GraphInputError(
