@@ -20,7 +20,7 @@ from rescon.cli._common import (
 )
 
 EPILOG = """\
-targets (classic notions): rs=R,S  r=R  F_total=F (= rs=F+1,F+1)
+targets (classic notions): rs=R,S  r=R  F_total=F (= rs=F+1,F+1)  F_local=F (= r=2F+1)
 
 examples:
   rescon augment g.graphml --target rs=4,4 --json
