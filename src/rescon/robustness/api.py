@@ -238,7 +238,7 @@ def robustness_report(
     ``time_limit`` covers the whole report. The solvers spread the first half of what
     the heuristic pair search leaves evenly over the five figure searches, so that a hard
     figure does not keep the easy ones from being proven, and give the rest to the figures
-    still open. For the whole time on one figure use :func:`max_r` or :func:`f_total`.
+    still open in further passes. For the whole time on one figure use :func:`max_r` or :func:`f_total`.
 
     Returns
     -------
