@@ -699,11 +699,11 @@ def read_graph(
     GraphInputError
         Missing/unreadable file, unknown format, malformed or unsafe content (a document
         nested too deeply included), an empty graph, a colors file naming an unknown node,
-        or a node without a color while others have one. Also ambiguous content: a GraphML, JSON or GML document under an
-        edge-list extension (without ``fmt``), a direction flag that is not a boolean, two
-        declarations of a node giving one attribute two values, ids that are one node in
-        Python (``1`` and ``true``), or a GraphML node without an id. Every message names
-        the file.
+        or a node without a color while others have one. Also ambiguous content: a
+        GraphML, JSON or GML document under an edge-list extension (without ``fmt``), a
+        direction flag that is not a boolean, two declarations of a node giving one
+        attribute two values, ids that are one node in Python (``1`` and ``true``), or a
+        GraphML node without an id. Every message names the file.
 
     Examples
     --------
@@ -775,8 +775,9 @@ def check_output_path(path: str | os.PathLike, what: str = "output file") -> Non
     """A one-line error unless a file can be created at ``path``: not a directory, its
     parent directory exists, and :func:`atomic_write` can create its temporary file there
     (tried, then removed), so that a long run does not end in a write error that loses
-    its result. Devices, pipes and paths into /dev or /proc are not tried: opening a FIFO
-    would block, and atomic_write writes those in place."""
+    its result. Existing devices, pipes and files under /dev or /proc are not tried
+    (opening a FIFO would block; atomic_write writes those in place); a new file there is
+    created and removed again."""
     p = Path(path)
     if p.is_dir():
         raise GraphInputError(f"{what} {str(p)!r} is a directory, not a file")
