@@ -395,12 +395,28 @@ def test_subprocess_bad_input_exit_2(tmp_path):
 
 
 # ---------------------------------------------------------------------------- bounds / undecided
+def _undecided_check():
+    """What a time-limited colored (3, 3) check that decided nothing returns."""
+    from rescon.robustness.notions import Notion
+    from rescon.robustness.results import CheckResult
+
+    return CheckResult(
+        notion=Notion.COLORED_RS,
+        r=3,
+        s=3,
+        holds=None,
+        certificate=None,
+        proven=False,
+        method="cpsat",
+        seconds=5.0,
+    )
+
+
 def test_unproven_figures_and_undecided_check_are_not_presented_as_exact(monkeypatch, capsys):
     """A time-limited report shows proven bounds, never a bare number; an undecided check
     says so and exits 3 (issue 4)."""
     from rescon.robustness import api
-    from rescon.robustness.notions import Notion
-    from rescon.robustness.results import CheckResult, Figure, RobustnessReport
+    from rescon.robustness.results import Figure, RobustnessReport
 
     fig = Figure.bounds(1, 3)
     rep = RobustnessReport(
@@ -436,17 +452,7 @@ def test_unproven_figures_and_undecided_check_are_not_presented_as_exact(monkeyp
         "proven": False,
     }
 
-    res = CheckResult(
-        notion=Notion.COLORED_RS,
-        r=3,
-        s=3,
-        holds=None,
-        certificate=None,
-        proven=False,
-        method="cpsat",
-        seconds=5.0,
-    )
-    monkeypatch.setattr(api, "is_robust", lambda *a, **kw: res)
+    monkeypatch.setattr(api, "is_robust", lambda *a, **kw: _undecided_check())
     code, out, _ = run_cli(
         capsys, EXAMPLE, "--check", "rs", "--r", 3, "--s", 3, "--time-limit", "5"
     )
@@ -459,20 +465,8 @@ def test_undecided_check_json_notes_say_the_time_limit_stopped_it(monkeypatch, c
     ("the time limit stopped the search"), not an empty notes list; a decided check gets
     no such note."""
     from rescon.robustness import api
-    from rescon.robustness.notions import Notion
-    from rescon.robustness.results import CheckResult
 
-    res = CheckResult(
-        notion=Notion.COLORED_RS,
-        r=3,
-        s=3,
-        holds=None,
-        certificate=None,
-        proven=False,
-        method="cpsat",
-        seconds=5.0,
-    )
-    monkeypatch.setattr(api, "is_robust", lambda *a, **kw: res)
+    monkeypatch.setattr(api, "is_robust", lambda *a, **kw: _undecided_check())
     argv = [EXAMPLE, "--check", "rs", "--r", 3, "--s", 3, "--time-limit", "5"]
     code, text, _ = run_cli(capsys, *argv)
     assert code == 3 and text.startswith("undecided: the time limit stopped the search;")
@@ -587,9 +581,8 @@ def test_figure_json_is_the_report_figure(capsys):
         code, out, err = run_cli(capsys, EXAMPLE, "--figure", name, "--json")
         assert code == 0, err
         d = json.loads(out)
-        assert {"figure", "value", "lower", "upper", "proven", "method", "seconds", "notes"} <= set(
-            d
-        )
+        keys = {"figure", "value", "lower", "upper", "proven", "method", "seconds", "notes"}
+        assert keys <= set(d)
         assert d["figure"] == name and d["method"] == "exact"
         want = getattr(rep, name).to_dict()
         assert {k: d[k] for k in want} == json.loads(json.dumps(want))

@@ -19,17 +19,9 @@ from rescon.cli._common import (
     load_graph,
     print_json,
 )
+from rescon.robustness.results import FIGURES  # light: no numpy, no solver
 
 METHODS = ("auto", "exact", "cpsat", "milp", "heuristic")
-FIGURES = (
-    "classic_r",
-    "classic_s",
-    "classic_F_total",
-    "classic_F_local",
-    "colored_r",
-    "colored_F_total",
-    "colored_F_local",
-)
 CHECKS = ("rs", "r", "mono")
 
 EPILOG = """\
