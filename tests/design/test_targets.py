@@ -68,9 +68,10 @@ def test_is_met_with_certificate():
 
 def test_F_local_target_designs_a_coloring_with_that_F_local():
     """design_coloring with F_local=F returns a coloring whose colored F_local (exact
-    engine) is at least F, and reports the target as r=2F+1 with its F."""
+    engine) is at least F, reports the r and F_local it reaches, and reports the target as
+    r=2F+1 with its F."""
     from rescon.design import design_coloring
-    from rescon.robustness.api import f_local
+    from rescon.robustness.api import f_local, max_r
 
     g = nx.circulant_graph(10, [1, 2, 3])
     res = design_coloring(g, 3, "F_local=1")
@@ -78,6 +79,9 @@ def test_F_local_target_designs_a_coloring_with_that_F_local():
     colored = g.copy()
     nx.set_node_attributes(colored, res.coloring, "color")
     assert f_local(colored, colored=True).value >= 1
+    # the result says what r and F_local the coloring reaches (not only F_total)
+    assert res.figures["colored.r"] == max_r(colored, colored=True).value
+    assert res.figures["colored.F_local"] == f_local(colored, colored=True).value
     assert parse_target("F_local=1").to_dict() == {
         "target": "r=3",
         "kind": "r",

@@ -70,7 +70,9 @@ class ColoringResult:
         What the coloring reaches: ``"colored.F_total"`` (int, ``None`` = unbounded when
         ``"colored.F_total_proven"`` is true, not computed past the exact engine's size when
         it is false; -1 = not even F = 0), ``"target_met"``, ``"largest_class"``, ``"colors_used"``,
-        ``"cost"`` when costs were given.
+        ``"cost"`` when costs were given; for an ``r=R`` (or ``F_local=F``) target up to the
+        exact engine's size also ``"colored.r"`` and ``"colored.F_local"`` (``None`` =
+        unbounded, i.e. mono-chromatic robust).
     feasible : bool or None
         True: a coloring meeting the target was found and verified; False: proven that none
         exists (``reason`` says why, ``certificate`` may hold a pair violated under every
@@ -727,6 +729,13 @@ def _figures(
         tl = 30.0 if left is None else min(30.0, max(1.0, left))
         holds, _, _ = _engine.check(net, notion, r, s, time_limit=tl)
         fig["target_met"] = holds
+        if target.kind == "r" and net.n <= _engine.exact_limit():
+            # an r (or F_local) target: say what r the coloring reaches, not only F_total
+            from rescon.robustness import exact
+
+            r_fig = exact.r_figure(net, colored=True)
+            fig["colored.r"] = r_fig.value  # None = unbounded (mono-chromatic robust)
+            fig["colored.F_local"] = None if r_fig.value is None else (r_fig.value - 1) // 2
     fig["colors_used"] = int(len(np.unique(cols)))
     fig["largest_class"] = int(np.bincount(cols).max())
     if prob.cost is not None:
