@@ -153,8 +153,8 @@ def _per_series(ts: np.ndarray, per_t: np.ndarray, ctx: AttackContext) -> np.nda
 class Constant(Attack):
     """Every adversary sends ``value`` every round.
 
-    ``value`` is a number, a sequence with one number per adversary (sorted node order),
-    or a mapping ``adversary label -> number``.
+    ``value`` is a number, a sequence with one number per adversary (in the graph's node
+    order, not by label), or a mapping ``adversary label -> number``.
     """
 
     name = "constant"
@@ -216,8 +216,9 @@ class Hold(Attack):
 
 class Extremes(Attack):
     """Push high and/or low: ``mode="both"`` sends ``high`` from the adversaries at even
-    positions (sorted node order) and ``low`` from the others; ``"high"``/``"low"`` send
-    one extreme from all. With ``mode="both"``, ``low`` must not exceed ``high``."""
+    positions (in the graph's node order, not by label) and ``low`` from the others;
+    ``"high"``/``"low"`` send one extreme from all. With ``mode="both"``, ``low`` must not
+    exceed ``high``."""
 
     name = "extremes"
 

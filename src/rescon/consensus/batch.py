@@ -48,7 +48,9 @@ def draw_adversaries(
 
     F-total: ``min(n_adversaries or F, class size)`` distinct nodes of the class. F-local: the
     class's nodes in random order, each added when every normal node keeps at most ``F``
-    adversarial in-neighbours, until ``n_adversaries`` are taken (default: as many as fit).
+    adversarial in-neighbours, until ``n_adversaries`` are taken (default: as many as this
+    one greedy pass takes; a node refused early is not tried again, so the set need not be
+    maximal).
     ``color`` is a color id; ``None`` picks a class uniformly at random. ``rounds``: the
     graphs F-local must hold on (default ``[net]``; the periodic sequence of a time-varying
     network).
@@ -175,11 +177,16 @@ def run_trials(
         As in :func:`rescon.consensus.simulate`.
     n_trials : int
     seed : int or SeedSequence
-        Parent seed; trial ``k`` uses child ``k`` of ``SeedSequence(seed).spawn(n_trials)``.
+        Parent seed; trial ``k`` uses child ``k`` of ``SeedSequence(seed).spawn(n_trials)``,
+        split again into three streams (adversaries, initial values, attack). To rerun a
+        trial with :func:`rescon.consensus.simulate`, pass its row's ``adversaries`` and
+        the initial values from ``default_rng(child_k.spawn(3)[1]).uniform(init_low,
+        init_high, size=(n, 1))[:, 0]``; a random attack draws from the third stream.
     adversary_color : color label, optional
         The class adversaries are drawn from; default: a uniformly random class per trial.
     n_adversaries : int, optional
-        How many adversaries (F-total default ``F``; F-local default: as many as fit).
+        How many adversaries (F-total default ``F``; F-local default: as many as one greedy
+        pass over the class fits, see :func:`draw_adversaries`).
     early_stop : bool
         Stop each trial once the spread is ``<= tol`` (default ``True``).
     init_low, init_high : float

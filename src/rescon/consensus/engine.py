@@ -629,10 +629,10 @@ def simulate(
         ``None`` = uniform. Otherwise ``W[i, j]`` is the weight node ``i`` gives to
         in-neighbour ``j`` and ``W[i, i]`` its self weight; each must be ``> 0``, rows must
         sum to 1, and each round weights are renormalised over the kept set (so every used
-        weight is ``>= alpha = min W > 0``).
+        weight is ``>= alpha = min W > 0``). Not supported with a time-varying network.
     byzantine : bool or None
         Byzantine adversaries (a value per receiver); ``None`` = malicious unless the attack
-        is Byzantine-only (``split``). The guarantees behind F_total and F_local (Theorem
+        is Byzantine-only (``split``, or a ``CallableAttack(per_edge=True)``). The guarantees behind F_total and F_local (Theorem
         1) are for malicious adversaries, which send one value to all; Byzantine ones can
         defeat RCP-C on graphs those figures call safe.
     allow_any_adversaries : bool
