@@ -276,7 +276,7 @@ def _run_figure(args, net) -> int:
             net,
             fig.certificate,
             args.plot,
-            f"{os.path.basename(args.file) or args.file}: {_figure_title(args.figure, r)} "
+            f"{_file_name(args.file)}: {_figure_title(args.figure, r)} "
             f"= {_fig(fig, kind=_kind(args.figure))}",
         )
     return 0
@@ -317,6 +317,11 @@ def format_figure(figure: str, fig, *, source: str = "", r: int | None = None) -
     return "\n".join(lines)
 
 
+def _file_name(path: str) -> str:
+    """The file name a drawing's title shows (the path itself if it has none)."""
+    return os.path.basename(path) or path
+
+
 def _save_drawing(net, certificate, path: str, title: str) -> None:
     from rescon.plotting import save_figure
     from rescon.plotting.graphs import draw_network
@@ -328,7 +333,7 @@ def _save_drawing(net, certificate, path: str, title: str) -> None:
 def _plot_check(net, res, path: str, *, source: str) -> None:
     """The network with the check's violating pair marked, titled with the verdict."""
     what = _NOTION_TEXT[res.notion.value].format(r=res.r, s=res.s)
-    name = os.path.basename(source) or source
+    name = _file_name(source)
     if res.holds is None:
         title = f"{name}: {what}? undecided"
     else:

@@ -1003,22 +1003,30 @@ def build_report(
             left = pclock.left()
             return pclock.slice(None if left is None else left / max(1, k))
 
+        def search(name: str, lo: int, steps_left: int, **extra) -> None:
+            figs[name], _ = search_figure(
+                gd,
+                name,
+                decide,
+                pool,
+                lo=lo,
+                top=n,
+                steps_left=steps_left,
+                clock=fclock(name),
+                method=method,
+                progress=progress,
+                **extra,
+            )
+
         if open_("classic_r"):
             # F_total + 1 <= max r: (F+1, F+1)-robust implies (F+1)-robust
             prev_F = figs["classic_F"].lower + 1 if "classic_F" in figs else 0
-            figs["classic_r"], _ = search_figure(
-                gd,
+            search(
                 "classic_r",
-                decide,
-                pool,
-                lo=lower("classic_r", lo_r, prev_F),
-                top=n,
-                steps_left=6,
+                lower("classic_r", lo_r, prev_F),
+                6,
                 probe=PROBE_SECONDS if more else None,
                 intensify=more,
-                clock=fclock("classic_r"),
-                method=method,
-                progress=progress,
             )
         classic_r = figs["classic_r"]
 
@@ -1050,35 +1058,13 @@ def build_report(
             if s_lo >= 1:
                 lo_f = max(lo_f, min(s_lo, classic_r.value) - 1)
         if open_("classic_F"):
-            figs["classic_F"], _ = search_figure(
-                gd,
-                "classic_F",
-                decide,
-                pool,
-                lo=lower("classic_F", lo_f),
-                top=n,
-                steps_left=4,
-                clock=fclock("classic_F"),
-                method=method,
-                progress=progress,
-            )
+            search("classic_F", lower("classic_F", lo_f), 4)
 
         # ---- mono-chromatic robust = colored max r unbounded
         if "colored_r" in twins:
             figs["colored_r"] = figs["classic_r"]
         elif open_("colored_r"):
-            figs["colored_r"], _ = search_figure(
-                gd,
-                "colored_r",
-                decide,
-                pool,
-                lo=lower("colored_r", classic_r.lower),
-                top=n,
-                steps_left=3,
-                clock=fclock("colored_r"),
-                method=method,
-                progress=progress,
-            )
+            search("colored_r", lower("colored_r", classic_r.lower), 3)
         colored_r = figs["colored_r"]
         if colored_r.proven:
             mono = colored_r.value is None
@@ -1097,20 +1083,8 @@ def build_report(
         if "colored_F" in twins:
             figs["colored_F"] = figs["classic_F"]
         elif open_("colored_F"):
-            figs["colored_F"], _ = search_figure(
-                gd,
-                "colored_F",
-                decide,
-                pool,
-                lo=n
-                if colored_F_unbounded
-                else lower("colored_F", figs["classic_F"].lower, _half(colored_r).lower),
-                top=n,
-                steps_left=1,
-                clock=fclock("colored_F"),
-                method=method,
-                progress=progress,
-            )
+            lo_cf = lower("colored_F", figs["classic_F"].lower, _half(colored_r).lower)
+            search("colored_F", n if colored_F_unbounded else lo_cf, 1)
 
     if decide is None or clock.left() is None:
         one_pass(clock)
@@ -1118,8 +1092,8 @@ def build_report(
         # A time limit: the first pass spreads part of it evenly over the searches, so
         # that an easy figure is proven even when an earlier one is hard (a random
         # 10-regular graph, n = 100, 3 colors, 30 s: classic s took it all and left
-        # colored F_total at [1, 5], where its two decisions take 1 s each); the second
-        # pass gives what is left to the figures still open, in the same order.
+        # colored F_total at [1, 5], where its two decisions take 1 s each); later
+        # passes give what is left to the figures still open, in the same order.
         left = clock.left()
         one_pass(clock.slice(None if left is None else FIRST_PASS_SHARE * left))
         # more passes while time is left: a search that gave up early (a failed proof

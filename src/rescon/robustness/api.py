@@ -572,4 +572,4 @@ def _classic_s_figure(
     if left is not None and left <= 0:
         # max r took the whole limit; (r, 1) is r-robustness, proven
         return Figure.bounds(1, None), r, []
-    return max_s(net, r, time_limit=None if exact else left, **opts), r, []
+    return max_s(net, r, time_limit=left, **opts), r, []  # left: None on the exact engine
