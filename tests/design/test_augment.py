@@ -197,3 +197,30 @@ def test_augmented_network_keeps_colors_from_color_attr():
     nx.set_node_attributes(G, {0: "a", 1: "b", 2: "a", 3: "c"}, "type")
     res = min_edge_augmentation(G, "r=2", color_attr="type")
     assert res.network.coloring() == {0: "a", 1: "b", 2: "a", 3: "c"}
+
+
+def test_exact_time_limit_bounds_the_greedy_fallback(monkeypatch):
+    """An exact search stopped by its time limit falls back to the greedy, which gets the
+    rest of the same limit (it ran with no deadline at all, so the call could last far
+    past ``time_limit``); the exact search keeps only part of the limit for itself."""
+    from rescon.design import augment
+
+    seen = {}
+
+    def fake_solve_min(self, time_limit, hint=None):
+        seen["exact"] = time_limit
+        return "unknown", None
+
+    real_greedy = augment._greedy
+
+    def spy_greedy(net, notion, r, s, deadline):
+        seen["greedy"] = deadline
+        return real_greedy(net, notion, r, s, deadline)
+
+    monkeypatch.setattr(augment._EdgeCegar, "solve_min", fake_solve_min)
+    monkeypatch.setattr(augment, "_greedy", spy_greedy)
+    res = min_edge_augmentation(nx.path_graph(6), "r=2", method="exact", time_limit=30)
+    assert seen["greedy"] is not None
+    assert seen["exact"] is not None and seen["exact"] < 30
+    assert res.method == "heuristic" and "greedy answer given" in " ".join(res.notes)
+    assert brute_holds(res.network, Notion.CLASSIC_R, 2, 1)

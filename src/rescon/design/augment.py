@@ -291,7 +291,8 @@ def min_edge_augmentation(
         about 10 nodes, where many edges are missing (a 10-node path to 2-robust: about
         20 s); a ``time_limit`` bounds it.
     time_limit : float, optional
-        Seconds; an unfinished exact run falls back to the greedy answer, unproven. The
+        Seconds; an unfinished exact run falls back to the greedy answer, unproven,
+        within the same limit (the exact search stops at four fifths of it). The
         heuristic defaults to 60 s (past the exact engine each of its checks is a solver
         call). An augmentation whose check was left undecided has ``feasible=None`` and is
         never reported as a proven minimum.
@@ -411,13 +412,16 @@ def min_edge_augmentation(
     # a single node has no rest, and no pair at all: it meets every target as it is)
     deficit = sum(max(0, r - len(cg.nbrs[v])) for v in range(net.n)) if r >= 2 and net.n >= 2 else 0
     cg.raise_lower(deficit if net.directed else (deficit + 1) // 2)
+    # the exact search leaves a fifth of the time limit to the greedy fallback, which ran
+    # unbounded past the limit before
+    exact_deadline = None if time_limit is None else t0 + 0.8 * time_limit
     while True:
-        left = None if deadline is None else deadline - time.perf_counter()
+        left = None if exact_deadline is None else exact_deadline - time.perf_counter()
         status, vals = cg.solve_min(left, hint)
         if status == "infeasible":  # cannot happen: the complete graph passed
             raise SolverError("augmentation model infeasible although K_n meets the target")
         if status == "unknown":
-            added, g_its, proven = _greedy(net, notion, r, s, None)
+            added, g_its, proven = _greedy(net, notion, r, s, deadline)
             return done(
                 added,
                 True if proven else None,
