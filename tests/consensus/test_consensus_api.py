@@ -362,6 +362,24 @@ def test_run_trials_table_seeds_and_threat_model():
     assert all(r["adversary_color"] == 1 and r["n_adversaries"] == 1 for r in rows)
 
 
+def test_run_trials_passes_on_the_networks_notes():
+    """A misspelt color_attr reads the graph as one color: simulate() says so in its
+    notes, and run_trials, whose rows have no place for them, dropped the note silently.
+    It warns now, and a DataFrame keeps the notes in attrs."""
+    G = nx.cycle_graph(8)
+    nx.set_node_attributes(G, {v: v % 2 for v in G}, "type")
+    kw = {"F": 0, "n_trials": 2, "steps": 5, "seed": 1}
+    with pytest.warns(UserWarning, match="run_trials: no node has the attribute 'colour'"):
+        df = run_trials(G, color_attr="colour", **kw)
+    assert any("'colour'" in note for note in df.attrs["notes"])
+    G.add_edge(0, 0)
+    with pytest.warns(UserWarning, match="ignored 1 self-loop"):
+        rows = run_trials(G, color_attr="type", as_frame=False, **kw)
+    assert len(rows) == 2
+    G.remove_edge(0, 0)
+    assert run_trials(G, color_attr="type", **kw).attrs["notes"] == []
+
+
 def test_algorithm_registry_lists_both_rules():
     """The registry maps names to kernel codes; both rules are present."""
     assert {a.code for a in ALGORITHMS.values()} == {0, 1}

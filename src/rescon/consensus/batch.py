@@ -10,6 +10,7 @@ chunks of trials over workers.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Hashable, Sequence
 from typing import Any
 
@@ -205,7 +206,9 @@ def run_trials(
     Returns
     -------
     pandas.DataFrame or list of dict
-        One row per trial with the columns of :data:`COLUMNS`.
+        One row per trial with the columns of :data:`COLUMNS`. The network's notes (a
+        ``color_attr`` no node has, ignored self-loops or duplicate edges) are each
+        issued as a ``UserWarning`` and kept in a DataFrame's ``attrs["notes"]``.
 
     Notes
     -----
@@ -236,6 +239,10 @@ def run_trials(
             "as a callable (its rounds are unknown in advance); pass a periodic sequence of "
             "graphs, or use model='total'"
         )
+    for note in S.net.notes:
+        # a table of trials has no place for the network's notes (a misspelt color_attr
+        # read as one color, ignored self-loops), which simulate() keeps on its result
+        warnings.warn(f"run_trials: {note}", UserWarning, stacklevel=2)
     att = parse_attack(attack)
     byz = _resolve_byzantine(att, byzantine)
     color = None
@@ -267,4 +274,6 @@ def run_trials(
 
             require("pandas", "data")
         return rows
-    return pd.DataFrame(rows, columns=list(COLUMNS))
+    df = pd.DataFrame(rows, columns=list(COLUMNS))
+    df.attrs["notes"] = list(S.net.notes)
+    return df
