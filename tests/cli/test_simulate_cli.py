@@ -338,6 +338,30 @@ def test_adversaries_as_a_json_list_keep_commas_spaces_and_types(tmp_path, capsy
     assert code == 2 and "not a valid JSON list" in err
 
 
+def test_worst_case_json_refuses_labels_printing_alike(tmp_path, capsys):
+    """The worst case's init is a JSON object keyed by node text: the int 1 and the
+    string "1" shared one key, which held one node's value for both. --json refuses such
+    labels before the search, WorstCase.to_dict refuses them, and the text report runs."""
+    from rescon.consensus import worst_case_attack
+
+    p = tmp_path / "clash.json"
+    p.write_text(
+        '{"nodes": [{"id": 1}, {"id": "1"}, {"id": 2}, {"id": 3}], "links": ['
+        '{"source": 1, "target": "1"}, {"source": 1, "target": 2}, '
+        '{"source": "1", "target": 3}, {"source": 2, "target": 3}]}'
+    )
+    code, out, err = run_cli(capsys, p, "--F", 1, "--adversaries", "worst-case", "--json")
+    assert code == 2 and out == "" and "print as '1'" in err
+    code, out, _ = run_cli(capsys, p, "--F", 1, "--adversaries", "worst-case")
+    assert code == 0 and "worst-case attack from the pair" in out
+    G = nx.path_graph([1, "1", 2, 3])
+    wc = worst_case_attack(G, 1)
+    assert set(wc.init) == {1, "1", 2, 3}
+    with pytest.raises(GraphInputError, match="node .* prints as '1', as another node does"):
+        wc.to_dict()
+    assert set(worst_case_attack(nx.path_graph(4), 1).to_dict()["init"]) == {"0", "1", "2", "3"}
+
+
 def test_save_refuses_labels_that_would_repeat_a_csv_column(tmp_path, capsys):
     """A node labelled 'step', or two labels printing alike, would repeat a CSV column
     name: --save is refused before the run, and SimulationResult.to_csv refuses too."""

@@ -298,6 +298,12 @@ def run(args) -> int:
             # the worst case is its own attack (adversaries hold their initial values)
             flag = "--attack" if args.attack is not None else "--byzantine"
             raise GraphInputError(f"{flag} cannot be combined with --adversaries worst-case")
+        if args.json and match.clash:
+            # checked before the search, whose result would be lost at the JSON export
+            raise GraphInputError(
+                f"--json: the worst case's init is keyed by node text, and several node "
+                f"labels print as {sorted(match.clash)[0]!r}; relabel the nodes"
+            )
         if args.model != "total":
             raise GraphInputError(
                 "--adversaries worst-case builds an F-total attack; use --model total"

@@ -143,7 +143,17 @@ class WorstCase:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready description."""
+        """JSON-ready description; ``init`` is keyed by the labels' text (JSON keys are
+        text), so labels printing alike (the int 1 and the string "1") are refused."""
+        init: dict[str, float] = {}
+        for k, v in self.init.items():
+            if str(k) in init:
+                # one key would silently hold the other node's value
+                raise GraphInputError(
+                    f"WorstCase.to_dict: node {k!r} prints as {str(k)!r}, as another node "
+                    "does, so `init` cannot be a JSON object; relabel the nodes or read .init"
+                )
+            init[str(k)] = v
         return {
             "adversaries": list(self.adversaries),
             "S1": list(self.S1),
@@ -154,7 +164,7 @@ class WorstCase:
             "algorithm": self.algorithm,
             "notion": self.notion,
             "one_color": self.one_color,
-            "init": {str(k): v for k, v in self.init.items()},
+            "init": init,
         }
 
 
