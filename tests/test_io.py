@@ -176,6 +176,28 @@ def test_csv_edgelist_without_commas_is_refused(tmp_path, sep):
     assert read_graph(p).labels == ("a", "b", "c;d")
 
 
+@pytest.mark.parametrize("ext", [".txt", ".edges", ".tsv", ".edgelist"])
+def test_whitespace_edgelist_of_comma_lines_is_refused(tmp_path, ext):
+    """A comma-separated file under a whitespace edge-list extension (or fmt="edgelist")
+    was read as isolated nodes named 'a,b' (no edges), without a word; it is refused and
+    the message points to .csv / --format csv, which read it."""
+    p = tmp_path / f"g{ext}"
+    p.write_text("source,target\na,b\nb,c\n")
+    with pytest.raises(GraphInputError, match=r"line 1: .* has no space or tab.*--format csv"):
+        read_graph(p)
+    assert read_graph(p, fmt="csv").labels == ("a", "b", "c")
+    p.write_text("a b\nc,d\n")  # with edges, a one-token line is an isolated node
+    assert read_graph(p).labels == ("a", "b", "c,d")
+    q = tmp_path / "g.dat"
+    q.write_text("a,b\n")
+    with pytest.raises(GraphInputError, match="has no space or tab"):
+        read_graph(q, fmt="edgelist")
+    g = nx.Graph()
+    g.add_nodes_from(["a,b", "c"])  # an edgeless graph rescon wrote still reads back
+    write_graph(g, tmp_path / f"iso{ext}")
+    assert read_graph(tmp_path / f"iso{ext}").labels == ("a,b", "c")
+
+
 def test_matrix_market_under_an_edge_list_extension_is_refused(tmp_path):
     """A Matrix Market file's size line ('3 3 2') would be read as an edge: refused."""
     p = tmp_path / "g.txt"

@@ -116,7 +116,8 @@ _DIRECTED_MARK = re.compile(r"^#\s*rescon:\s*directed\s*=\s*(true|false)\s*$", r
 
 # ---------------------------------------------------------------------------- format choice
 def _fmt_list() -> str:
-    return ", ".join(f"{name} ({' '.join(ext)})" for name, ext in FORMATS.items())
+    listed = ", ".join(f"{name} ({' '.join(ext)})" for name, ext in FORMATS.items())
+    return f"{listed}, csv (a comma edge list, any extension)"
 
 
 def _resolve_format(path: Path, fmt: str | None) -> str:
@@ -511,6 +512,7 @@ def _read_edgelist(
     extra_cols = 0
     percent = 0
     mark: bool | None = None
+    comma_line: tuple[int, str] | None = None  # first one-token line holding a comma
 
     def body_of(line: str) -> str:
         nonlocal percent
@@ -584,10 +586,22 @@ def _read_edgelist(
         # node order = order of first appearance in the file, so outputs follow the file
         nodes.extend(toks[:2])
         if len(toks) == 1:
+            if comma_line is None and not csv_style and "," in toks[0]:
+                comma_line = (lineno, toks[0])
             continue
         if len(toks) > 2:
             extra_cols += 1
         edges.append((toks[0], toks[1]))
+    if not csv_style and not edges and comma_line is not None and mark is None:
+        # the mirror case: a comma-separated file under .txt/.edges/.tsv (or --format
+        # edgelist) came out as isolated nodes named "a,b", a graph without edges (a file
+        # write_graph wrote, with its direction line, holds such nodes on purpose)
+        ln, tok = comma_line
+        raise GraphInputError(
+            f"{path}: line {ln}: {tok!r} has no space or tab; a {path.suffix or 'whitespace'} "
+            "edge list is 'u v' per line (for comma-separated lists use .csv, or fmt='csv' / "
+            "--format csv)"
+        )
     if csv_style and not edges:
         for ln, row in rows:
             if len(row) == 1 and any(sep in row[0] for sep in (";", "\t")):
@@ -797,8 +811,9 @@ def read_graph(
     ----------
     path : path-like
         The graph file.
-    fmt : {"graphml", "gml", "json", "edgelist"}, optional
+    fmt : {"graphml", "gml", "json", "edgelist", "csv"}, optional
         The format; by default from the extension (see the module docstring).
+        ``"edgelist"`` is a whitespace ``u v`` list, ``"csv"`` a comma ``u,v`` list.
     colors : path-like or mapping, optional
         A colors file (JSON object or two-column CSV, see :func:`read_colors`) or a mapping
         ``node -> color``. Overrides the node attribute node by node.

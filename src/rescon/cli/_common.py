@@ -42,7 +42,8 @@ def add_format_args(parser, *, of: str = "graph") -> None:
         "--format",
         metavar="FMT",
         dest="fmt",
-        help=f"{of} format: graphml, gml, json, edgelist (default: from the extension)",
+        help=f"{of} format: graphml, gml, json, edgelist ('u v' lines), csv ('u,v' lines) "
+        "(default: from the extension)",
     )
     parser.add_argument(
         "--directed",
