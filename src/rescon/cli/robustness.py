@@ -1,7 +1,8 @@
 """``rescon robustness``: the robustness report of a graph file, or one robustness check.
 
 Exit codes: 0 = report printed / the check holds, 1 = the check does not hold (a violating
-pair is printed), 3 = a time limit (or Ctrl-C) left the check undecided, 2 = bad input.
+pair is printed), 3 = a time limit, Ctrl-C or ``--method heuristic`` (which proves no
+robustness) left the check undecided, 2 = bad input.
 """
 
 from __future__ import annotations
@@ -37,7 +38,8 @@ examples:
   rescon robustness big.graphml --figure colored_F_total --time-limit 60   one figure, all the time
 
 exit codes: 0 report or figure printed (some figures may be bounds only) / check holds, 1 check does
-not hold, 3 check undecided (time limit or Ctrl-C), 2 bad input, 130 aborted.  Ctrl-C stops
+not hold, 3 check undecided (time limit, Ctrl-C, or --method heuristic, which finds violating
+pairs but proves no robustness), 2 bad input, 130 aborted.  Ctrl-C stops
 a long solve and prints what is proven so far (as a time limit would); press it twice to
 abort.  In the JSON report a plain figure is null when unbounded (its <name>_bounds has
 "unbounded": true) or not proven (then <name>_bounds holds the proven lower and upper);

@@ -74,8 +74,9 @@ class CheckResult:
     Attributes
     ----------
     holds : bool or None
-        ``True``/``False`` when decided; ``None`` when a time limit stopped the search with
-        neither a proof nor a violating pair.
+        ``True``/``False`` when decided; ``None`` when a time limit (or Ctrl-C) stopped the
+        search with neither a proof nor a violating pair, or ``method="heuristic"`` (which
+        proves no robustness) found no violating pair.
     certificate : Certificate or None
         A violating pair when ``holds`` is ``False`` (always present then).
     proven : bool
