@@ -49,6 +49,33 @@ def test_rescon_error_becomes_one_line_exit_2(monkeypatch, capsys):
     assert err == "rescon robustness: error: `r` must be >= 1, got 0\n"
 
 
+def test_ctrl_c_inside_a_numba_dispatch_is_an_abort_exit_130(monkeypatch, capsys):
+    """A Ctrl-C that lands while numba's dispatcher unpickles a cached kernel surfaces as
+    "SystemError: CPUDispatcher(...) returned a result with an exception set" caused by
+    the KeyboardInterrupt (seen with `rescon augment` on a 120-node graph): it printed a
+    traceback and exited 1, the code of "target infeasible". It is an abort: exit 130."""
+    import rescon.cli.augment as mod
+
+    def interrupted_in_numba(args):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise SystemError(
+                "CPUDispatcher(<function tabu_partition>) returned a result with an exception set"
+            ) from exc
+
+    monkeypatch.setattr(mod, "run", interrupted_in_numba)
+    assert cli_main.main(["augment", "x.graphml", "--target", "r=2"]) == 130
+    assert capsys.readouterr().err == "rescon augment: interrupted\n"
+
+    def other_system_error(args):
+        raise SystemError("a real internal error")
+
+    monkeypatch.setattr(mod, "run", other_system_error)
+    with pytest.raises(SystemError, match="a real internal error"):
+        cli_main.main(["augment", "x.graphml", "--target", "r=2"])
+
+
 def test_oserror_becomes_one_line_exit_2(monkeypatch, capsys):
     """An OSError (e.g. a full disk while writing) names the file, one line, exit 2."""
     import rescon.cli.robustness as mod

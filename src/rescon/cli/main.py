@@ -71,6 +71,18 @@ def _os_error(exc: OSError, parser: argparse.ArgumentParser, args: argparse.Name
     return f"{name!r}: {reason}"
 
 
+def _caused_by_interrupt(exc: BaseException) -> bool:
+    """Whether a KeyboardInterrupt is behind ``exc`` (its cause or context chain)."""
+    seen: set[int] = set()
+    cur: BaseException | None = exc
+    while cur is not None and id(cur) not in seen:
+        if isinstance(cur, KeyboardInterrupt):
+            return True
+        seen.add(id(cur))
+        cur = cur.__cause__ or cur.__context__
+    return False
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the process exit code."""
     from rescon.errors import ResconError
@@ -99,5 +111,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"rescon {args.command}: error: {_os_error(exc, sub_parser, args)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
+        print(f"rescon {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except SystemError as exc:
+        # a Ctrl-C that lands while numba's dispatcher loads or types a kernel comes out
+        # as "SystemError: CPUDispatcher(...) returned a result with an exception set",
+        # the KeyboardInterrupt as its cause: an abort by Ctrl-C (130), not a crash (1)
+        if not _caused_by_interrupt(exc):
+            raise
         print(f"rescon {args.command}: interrupted", file=sys.stderr)
         return 130
