@@ -70,7 +70,9 @@ def register(subparsers) -> None:
         help="check one notion: rs = (r,s)-robust, r = r-robust (with coloring "
         "unless --classic), mono = mono-chromatic robust",
     )
-    p.add_argument("--r", type=int, metavar="R", help="r of --check rs / r (>= 1)")
+    p.add_argument(
+        "--r", type=int, metavar="R", help="r of --check rs / r, or of --figure classic_s (>= 1)"
+    )
     p.add_argument("--s", type=int, metavar="S", help="s of --check rs (>= 1)")
     p.add_argument(
         "--classic",
@@ -139,9 +141,10 @@ def _validate(args) -> str | None:
             _fail(f"--r goes only with --figure classic_s, not {args.figure}")
         return None
     if args.check is None:
-        for name in ("r", "s"):
-            if getattr(args, name) is not None:
-                _fail(f"--{name} needs --check (e.g. --check rs --r 2 --s 2)")
+        if args.r is not None:
+            _fail("--r needs --check (e.g. --check rs --r 2 --s 2) or --figure classic_s")
+        if args.s is not None:
+            _fail("--s needs --check (e.g. --check rs --r 2 --s 2)")
         if args.classic:
             _fail("--classic needs --check rs or --check r")
         return None
