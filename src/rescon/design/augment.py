@@ -283,7 +283,8 @@ def min_edge_augmentation(
         Its colors play no part (classic notions). The augmented network keeps them when
         every node has one; partial colors are accepted and dropped, with a note.
     target : str or Target
-        ``rs=R,S``, ``r=R`` or ``F_total=F`` (read as classic; ``mono`` is refused).
+        ``rs=R,S``, ``r=R``, ``F_total=F`` or ``F_local=F`` (read as classic; ``mono`` and
+        ``max:F_total`` are refused).
     method : {"auto", "exact", "heuristic"}
         ``"auto"``: exact up to :data:`EXACT_AUGMENT_MAX_NODES` nodes; ``"exact"`` takes at
         most the exact engine's limit (30 nodes). The exact search is fast on dense graphs

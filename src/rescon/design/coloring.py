@@ -809,7 +809,8 @@ def design_coloring(
         are interchangeable and a coloring uses at most n of them, so such a k is capped
         at n (the result's ``k``).
     target : str or Target
-        ``F_total=F``, ``rs=R,S``, ``r=R``, ``mono`` (colored notions) or ``max:F_total``.
+        ``F_total=F``, ``F_local=F`` (= ``r=2F+1``), ``rs=R,S``, ``r=R``, ``mono`` (colored
+        notions) or ``max:F_total``.
     fixed : mapping, optional
         ``node -> color`` for nodes whose color is given.
     capacity : list of k ints or dict color -> int, optional
