@@ -867,7 +867,7 @@ def design_coloring(
     if method == "exact" and prob.net.n > _engine.exact_limit():
         raise GraphInputError(
             f"method 'exact' needs n <= {_engine.exact_limit()} (the exact engine), the graph "
-            f"has {prob.net.n} nodes; use method='heuristic'"
+            f"has {prob.net.n} nodes; use method='heuristic' (CLI: --method heuristic)"
         )
     deadline = None if time_limit is None else t0 + float(time_limit)
     if method == "heuristic" and deadline is None:
