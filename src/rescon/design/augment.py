@@ -293,9 +293,9 @@ def min_edge_augmentation(
         20 s); a ``time_limit`` bounds it.
     time_limit : float, optional
         Seconds; an unfinished exact run falls back to the greedy answer, unproven,
-        within the same limit (the exact search stops at four fifths of it). The
-        heuristic defaults to 60 s (past the exact engine each of its checks is a solver
-        call). An augmentation whose check was left undecided has ``feasible=None`` and is
+        within the same limit (the exact search stops at four fifths of it; the greedy
+        gets at least one second). The heuristic defaults to 60 s (past the exact engine
+        each of its checks is a solver call). An augmentation whose check was left undecided has ``feasible=None`` and is
         never reported as a proven minimum.
     color_attr : str
         Node attribute holding the colors the augmented network keeps.
@@ -422,7 +422,9 @@ def min_edge_augmentation(
         if status == "infeasible":  # cannot happen: the complete graph passed
             raise SolverError("augmentation model infeasible although K_n meets the target")
         if status == "unknown":
-            added, g_its, proven = _greedy(net, notion, r, s, deadline)
+            # at least a second, so that a tiny limit still gets an answer on small graphs
+            g_deadline = None if deadline is None else max(deadline, time.perf_counter() + 1.0)
+            added, g_its, proven = _greedy(net, notion, r, s, g_deadline)
             return done(
                 added,
                 True if proven else None,
