@@ -295,8 +295,8 @@ def min_edge_augmentation(
         Seconds; an unfinished exact run falls back to the greedy answer, unproven,
         within the same limit (the exact search stops at four fifths of it; the greedy
         gets at least one second). The heuristic defaults to 60 s (past the exact engine
-        each of its checks is a solver call). An augmentation whose check was left undecided has ``feasible=None`` and is
-        never reported as a proven minimum.
+        each of its checks is a solver call). An augmentation whose check was left
+        undecided has ``feasible=None`` and is never reported as a proven minimum.
     color_attr : str
         Node attribute holding the colors the augmented network keeps.
 
