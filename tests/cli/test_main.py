@@ -272,3 +272,21 @@ def test_time_limit_help_states_the_default(cmd, needles, capsys):
     entry = help_text.split("--time-limit SEC", 1)[1]
     for needle in needles:
         assert needle in entry
+
+
+def test_a_value_starting_with_a_dash_gets_a_hint(capsys, tmp_path):
+    """argparse reads `--capacity -1,4,4` as a flag and says only 'expected one argument';
+    the error now says how to pass such a value, and only when one was passed."""
+    g = tmp_path / "g.txt"
+    g.write_text("0 1\n1 2\n2 0\n")
+    base = ["design", str(g), "--colors", "3", "--target", "r=1"]
+    with pytest.raises(SystemExit) as exc:
+        cli_main.main([*base, "--capacity", "-1,4,4"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "expected one argument (a value starting with '-' is written --capacity=VALUE)" in err
+    with pytest.raises(SystemExit):
+        cli_main.main([*base, "--capacity"])
+    assert "written" not in capsys.readouterr().err
+    assert cli_main.main([*base, "--capacity=-1,4,4"]) == 2
+    assert "capacity of color 0 must be an integer >= 0, got -1" in capsys.readouterr().err

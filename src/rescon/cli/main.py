@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from pathlib import Path
 
@@ -34,7 +35,20 @@ class _Parser(argparse.ArgumentParser):
     subcommand parsers are made of the same class (argparse's ``parser_class`` default)."""
 
     def error(self, message: str):
+        m = re.fullmatch(r"argument (--[\w-]+)(?:/[^:]*)?: expected one argument", message)
+        if m and _next_starts_with_dash(m.group(1)):
+            # argparse reads a value such as "-1,4,4" as a flag and reports it missing
+            message += f" (a value starting with '-' is written {m.group(1)}=VALUE)"
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+#: the arguments main() is parsing, for the hint of _Parser.error
+_argv: list[str] = []
+
+
+def _next_starts_with_dash(flag: str) -> bool:
+    """Whether ``flag`` is followed on the command line by a token starting with '-'."""
+    return any(a == flag and b.startswith("-") for a, b in zip(_argv, _argv[1:], strict=False))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -87,6 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the process exit code."""
     from rescon.errors import ResconError
 
+    global _argv
+    _argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
