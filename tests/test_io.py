@@ -1356,3 +1356,36 @@ def test_output_paths_that_cannot_be_written_are_refused_up_front(tmp_path):
             check_output_path("/proc/rescon-no-such.graphml", "--out")
     with pytest.raises(GraphInputError, match="is a directory, not a file"):
         check_figure_path(tmp_path, "--plot")
+
+
+@pytest.mark.parametrize("header", ["target,source", "to,from", "dst,src", "Target, Source"])
+def test_csv_edgelist_reversed_header_keeps_the_direction(tmp_path, header):
+    """A .csv edge list under a 'target,source' header names the sender in the second
+    column. It was read as an edge 'target -> source' (two nodes that are not in the
+    network) and every row as first -> second, so a directed list came out reversed
+    without a word; each row is now the edge second -> first, with a note."""
+    p = tmp_path / "g.csv"
+    p.write_text(f"{header}\nb,a\nc,a\n")
+    net = read_graph(p, directed=True)
+    assert set(net.labels) == {"a", "b", "c"}
+    assert net.labels == ("b", "a", "c")  # order of first appearance in the file
+    assert sorted(net.label_list(net.in_neighbors(net.index_of("b")))) == ["a"]
+    assert sorted(net.label_list(net.in_neighbors(net.index_of("c")))) == ["a"]
+    assert net.label_list(net.in_neighbors(net.index_of("a"))) == []
+    assert any("reverse order" in x for x in net.notes)
+    und = read_graph(p)  # undirected: the same two edges
+    assert {frozenset(und.label_list(e)) for e in und.edge_list()} == {
+        frozenset("ab"),
+        frozenset("ac"),
+    }
+
+
+def test_whitespace_edgelist_reversed_header_line_says_it_reads_u_to_v(tmp_path):
+    """A whitespace list has no header row: 'target source' is an edge, and the note also
+    says that the lines under it are read u -> v, against what the header claims."""
+    p = tmp_path / "g.txt"
+    p.write_text("target source\nb a\n")
+    net = read_graph(p, directed=True)
+    assert any("read reversed" in x for x in net.notes)
+    p.write_text("v u\nu w\n")  # one-letter labels: a natural edge, no note
+    assert read_graph(p).notes == ()

@@ -26,6 +26,10 @@ format       extensions                      notes
                                              (weights) are ignored. Labels are strings;
                                              an empty CSV cell (``,c``) is an error.
                                              ``u v`` means ``u -> v`` when directed.
+                                             A ``.csv`` header ``source,target`` is
+                                             skipped; ``target,source`` (also
+                                             ``to,from``, ``dst,src``) reads each row
+                                             as the edge second -> first.
 ============ =============================== ==============================================
 
 The format comes from the file extension unless ``fmt=`` is given (``fmt="csv"``: a comma
@@ -108,6 +112,10 @@ _NODE_HEADER_WORDS = frozenset({"node", "nodes", "id", "label", "name", "vertex"
 _EDGE_HEADERS = frozenset(
     {("source", "target"), ("u", "v"), ("from", "to"), ("src", "dst"), ("node1", "node2")}
 )
+#: the named headers the other way round ("target,source"): the sender is the second
+#: column, so each row is read as the edge second -> first ("v,u" stays an edge: a pair
+#: of one-letter labels is as likely a first edge as a header)
+_REVERSED_EDGE_HEADERS = frozenset({("target", "source"), ("to", "from"), ("dst", "src")})
 
 # An edge-list comment that records the direction, written by write_graph so that a round
 # trip keeps it; read only when directed= is not given.
@@ -530,6 +538,7 @@ def _read_edgelist(
             return ""
         return line.split("#", 1)[0]
 
+    swap = False  # a reversed header: each row is the edge second -> first
     if csv_style:
         rows = []
         for lineno, line in enumerate(text.splitlines(), 1):
@@ -542,6 +551,19 @@ def _read_edgelist(
         if rows:
             first = tuple(c.strip().lower() for c in rows[0][1][:2])
             if first in _EDGE_HEADERS:
+                rows = rows[1:]
+            elif first in _REVERSED_EDGE_HEADERS:
+                # a "target,source" header names the columns the other way round: read
+                # each row as the edge second -> first (as a row under "source,target"
+                # reads first -> second) rather than the header as an edge and every
+                # edge of a directed list reversed
+                swap = True
+                ln0, row0 = rows[0]
+                notes.append(
+                    f"line {ln0}: header '{row0[0].strip()},{row0[1].strip()}' names the "
+                    "columns in reverse order: each row is read as the edge from its "
+                    "second column to its first"
+                )
                 rows = rows[1:]
 
         def csv_tokens():
@@ -576,13 +598,17 @@ def _read_edgelist(
             continue
         if not csv_style and not edges and len(toks) >= 2:
             pair = (toks[0].lower(), toks[1].lower())
-            if pair in _EDGE_HEADERS and pair != ("u", "v"):
+            if (pair in _EDGE_HEADERS and pair != ("u", "v")) or pair in _REVERSED_EDGE_HEADERS:
                 # read as an edge, as documented (a whitespace list has no header row),
                 # but a header there adds two nodes that are not in the network
-                notes.append(
+                note = (
                     f"line {lineno} '{toks[0]} {toks[1]}' was read as an edge; if it is a "
                     "header, delete it (only .csv edge lists take a header row)"
                 )
+                if pair in _REVERSED_EDGE_HEADERS:
+                    # and every 'u v' line is u -> v, whatever the header says
+                    note += "; each line 'u v' is the edge u -> v, so a list under this header is read reversed"
+                notes.append(note)
         # node order = order of first appearance in the file, so outputs follow the file
         nodes.extend(toks[:2])
         if len(toks) == 1:
@@ -591,7 +617,7 @@ def _read_edgelist(
             continue
         if len(toks) > 2:
             extra_cols += 1
-        edges.append((toks[0], toks[1]))
+        edges.append((toks[1], toks[0]) if swap else (toks[0], toks[1]))
     if not csv_style and not edges and comma_line is not None and mark is None:
         # the mirror case: a comma-separated file under .txt/.edges/.tsv (or --format
         # edgelist) came out as isolated nodes named "a,b", a graph without edges (a file
