@@ -34,6 +34,19 @@ def fresh_labels(existing: Iterable[Hashable]) -> Iterator[Hashable]:
         nxt += 1
 
 
+def printed_twice(labels: Iterable[Hashable]) -> Hashable | None:
+    """The first label that prints like an earlier one (the string "1" after the int 1),
+    or ``None``: such labels cannot be told apart wherever they are written as text (JSON
+    keys, CSV columns, a printed set)."""
+    seen: set[str] = set()
+    for lab in labels:
+        s = str(lab)
+        if s in seen:
+            return lab
+        seen.add(s)
+    return None
+
+
 def unstable_text(text: str) -> bool:
     """True when ``text`` would not come back as itself from a reader that splits lines
     and strips cells (edge lists, CSV colors), or would not stand out in a printed list:

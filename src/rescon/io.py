@@ -1173,23 +1173,21 @@ def write_graph(
             buf.write("source,target\n")
         # CSV cells quoted where needed: "Paris, FR" was written bare and read back as
         # the two nodes Paris and FR
-        row = csv.writer(buf, lineterminator="\n").writerow if sep == "," else None
+        writer = csv.writer(buf, lineterminator="\n") if sep == "," else None
+
+        def row(cells: list[str]) -> None:
+            if writer is None:
+                buf.write(" ".join(cells) + "\n")
+            else:
+                writer.writerow(cells)
+
         touched: set[int] = set()
         for u, v in net.edge_list():
-            a = _edgelist_token(net.labels[u], p, sep)
-            b = _edgelist_token(net.labels[v], p, sep)
+            row([_edgelist_token(net.labels[u], p, sep), _edgelist_token(net.labels[v], p, sep)])
             touched.update((u, v))
-            if row is None:
-                buf.write(f"{a}{sep}{b}\n")
-            else:
-                row([a, b])
         for i, lab in enumerate(net.labels):
             if i not in touched:
-                token = _edgelist_token(lab, p, sep)
-                if row is None:
-                    buf.write(token + "\n")
-                else:
-                    row([token])
+                row([_edgelist_token(lab, p, sep)])
         payload = buf.getvalue().encode("utf-8")
     atomic_write(p, payload)
 

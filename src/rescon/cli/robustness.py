@@ -406,15 +406,12 @@ def _needs_quotes(labels) -> bool:
     """Whether node labels printed bare would make a pair ``{a, b}`` ambiguous: two that
     print alike (the int 1 and the string "1" of node-link JSON), or one that is empty,
     has outer spaces, a comma, a brace or a line break (a CSV label "Paris, FR")."""
-    from rescon._labels import unstable_text
+    from rescon._labels import printed_twice, unstable_text
 
-    seen: set[str] = set()
-    for lab in labels:
-        s = str(lab)
-        if s in seen or unstable_text(s) or any(c in s for c in ",{}"):
-            return True
-        seen.add(s)
-    return False
+    labels = list(labels)
+    if printed_twice(labels) is not None:
+        return True
+    return any(unstable_text(s) or any(c in s for c in ",{}") for s in map(str, labels))
 
 
 def _set(labels, quote: bool = False) -> str:

@@ -45,16 +45,16 @@ VERDICT_KEYS = (
 def check_csv_labels(labels) -> None:
     """Refuse node labels that would make the CSV's header ambiguous: one printing as
     ``step`` (the step column) or two printing alike (the int 1 and the string "1")."""
-    seen: set[str] = {"step"}
-    for lab in labels:
+    from rescon._labels import printed_twice
+
+    lab = printed_twice(["step", *labels])
+    if lab is not None:
         name = str(lab)
-        if name in seen:
-            what = "the step column" if name == "step" else "another node's column"
-            raise GraphInputError(
-                f"CSV export: node {lab!r} would share its column name {name!r} with {what}; "
-                "relabel the node or use to_pandas()"
-            )
-        seen.add(name)
+        what = "the step column" if name == "step" else "another node's column"
+        raise GraphInputError(
+            f"CSV export: node {lab!r} would share its column name {name!r} with {what}; "
+            "relabel the node or use to_pandas()"
+        )
 
 
 @dataclass(frozen=True, eq=False)

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from rescon._checks import as_number
+from rescon._labels import printed_twice
 from rescon.consensus.algorithms import get_algorithm
 from rescon.consensus.attacks import Hold
 from rescon.consensus.threat import check_F
@@ -145,15 +146,13 @@ class WorstCase:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready description; ``init`` is keyed by the labels' text (JSON keys are
         text), so labels printing alike (the int 1 and the string "1") are refused."""
-        init: dict[str, float] = {}
-        for k, v in self.init.items():
-            if str(k) in init:
-                # one key would silently hold the other node's value
-                raise GraphInputError(
-                    f"WorstCase.to_dict: node {k!r} prints as {str(k)!r}, as another node "
-                    "does, so `init` cannot be a JSON object; relabel the nodes or read .init"
-                )
-            init[str(k)] = v
+        twice = printed_twice(self.init)
+        if twice is not None:
+            # one key would silently hold the other node's value
+            raise GraphInputError(
+                f"WorstCase.to_dict: node {twice!r} prints as {str(twice)!r}, as another node "
+                "does, so `init` cannot be a JSON object; relabel the nodes or read .init"
+            )
         return {
             "adversaries": list(self.adversaries),
             "S1": list(self.S1),
@@ -164,7 +163,7 @@ class WorstCase:
             "algorithm": self.algorithm,
             "notion": self.notion,
             "one_color": self.one_color,
-            "init": init,
+            "init": {str(k): v for k, v in self.init.items()},
         }
 
 

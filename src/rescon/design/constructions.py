@@ -145,11 +145,6 @@ class _Palette:
         return self._named[i]
 
 
-def _palette(g: nx.Graph, n_colors: int) -> _Palette:
-    """See :class:`_Palette`."""
-    return _Palette(g, n_colors)
-
-
 def _by_color(g: nx.Graph) -> dict:
     out: dict = {}
     for v in g.nodes:
@@ -309,7 +304,7 @@ def _grow(
             f"n_nodes={n_nodes} is smaller than the {what} graph ({g.number_of_nodes()} nodes)"
         )
     rng = as_rng(seed)
-    pal = _palette(g, n_colors)
+    pal = _Palette(g, n_colors)
     # new nodes never print like a start node (GraphML start files have string ids)
     labels = fresh_labels(g.nodes)
     used: dict[str, int] = {}
