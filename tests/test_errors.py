@@ -101,3 +101,27 @@ def test_ctrl_c_while_auto_looks_for_cpsat_is_an_interrupt(monkeypatch):
     monkeypatch.setattr(api.importlib, "import_module", _raising(wrapped))
     with pytest.raises(KeyboardInterrupt):
         api.resolve_method("auto", as_network(nx.path_graph(api.AUTO_EXACT_MAX_NODES + 1)))
+
+
+@pytest.mark.parametrize(("have", "refused"), [("9.14.6206", True), ("9.15.6755", False)])
+def test_an_ortools_release_too_old_is_refused_naming_the_upgrade(monkeypatch, have, refused):
+    """CP-SAT before 9.15 imports fine but loses the warm start (a check taking under
+    0.5 s ran past 15 s): such a release is refused in one line, not run slowly in silence."""
+    from importlib import metadata
+
+    from rescon import errors
+
+    real = metadata.version
+    monkeypatch.setattr(metadata, "version", lambda d: have if d == "ortools" else real(d))
+    errors._check_version.cache_clear()
+    try:
+        if refused:
+            with pytest.raises(MissingDependencyError) as err:
+                require("ortools.sat.python.cp_model", "solvers")
+            msg = str(err.value)
+            assert "ortools 9.15 or newer is needed, 9.14.6206 is installed" in msg
+            assert "pip install -U 'rescon[solvers]'" in msg
+        else:
+            assert require("ortools.sat.python.cp_model", "solvers").CpModel
+    finally:
+        errors._check_version.cache_clear()

@@ -8,6 +8,7 @@ Messages name the parameter, node or file at fault.
 from __future__ import annotations
 
 import contextlib
+import functools
 from collections.abc import Iterator
 
 __all__ = [
@@ -43,10 +44,25 @@ class MissingDependencyError(ResconError, ImportError):
     is installed but cannot be imported (the message says what failed)."""
 
 
+#: Oldest release of an optional dependency that rescon works with, where an older one
+#: imports fine but misbehaves: CP-SAT before 9.15 loses the heuristics' warm start in
+#: presolve (a (2, 2) check of a 40-node graph: under 0.5 s with 9.15, open after 15 s
+#: with 9.14) and before 9.9 lacks the snake_case API. Kept equal to pyproject.toml's
+#: bound by tests/test_packaging.py.
+MIN_VERSIONS = {"ortools": (9, 15)}
+
+
+def _release(text: str) -> tuple[int, ...]:
+    import re
+
+    return tuple(int(x) for x in re.findall(r"\d+", text.split("+")[0])[:3])
+
+
 def require(module: str, extra: str):
     """Import an optional dependency or raise :class:`MissingDependencyError`, whose
     message says whether the package is missing (install the extra) or installed but
-    broken; a Ctrl-C during the import stays a ``KeyboardInterrupt``.
+    broken, or older than :data:`MIN_VERSIONS` allows; a Ctrl-C during the import stays a
+    ``KeyboardInterrupt``.
 
     Parameters
     ----------
@@ -57,11 +73,11 @@ def require(module: str, extra: str):
     """
     import importlib
 
+    top = module.split(".")[0]
     try:
-        return importlib.import_module(module)
+        mod = importlib.import_module(module)
     except ImportError as exc:
         reraise_interrupt(exc)
-        top = module.split(".")[0]
         if isinstance(exc, ModuleNotFoundError) and exc.name == top:
             raise MissingDependencyError(
                 f"optional dependency {module!r} is missing: pip install 'rescon[{extra}]'"
@@ -73,6 +89,28 @@ def require(module: str, extra: str):
             f"repair the installation of {top!r} (the versions rescon needs: the "
             f"'rescon[{extra}]' extra)"
         ) from exc
+    if top in MIN_VERSIONS:
+        _check_version(top, extra)
+    return mod
+
+
+@functools.cache
+def _check_version(top: str, extra: str) -> None:
+    """Refuse a release older than ``MIN_VERSIONS[top]`` (once per process: backends ask
+    for their solver at every decision)."""
+    import importlib
+    from importlib import metadata
+
+    need = MIN_VERSIONS[top]
+    try:
+        have = metadata.version(top)
+    except metadata.PackageNotFoundError:  # not installed by pip: trust its own tag
+        have = str(getattr(importlib.import_module(top), "__version__", ""))
+    if have and _release(have)[: len(need)] < need:
+        raise MissingDependencyError(
+            f"{top} {'.'.join(map(str, need))} or newer is needed, {have} is installed: "
+            f"pip install -U 'rescon[{extra}]'"
+        )
 
 
 def reraise_interrupt(exc: ImportError) -> None:

@@ -101,8 +101,9 @@ def _solve(
     if hint is not None:
         A, B = ipc.swapped_hint(gd, hint, colored=notion is None or notion.colored)
         for i in range(gd.n):
-            model.AddHint(v[m.x[i]], bool(A[i]))
-            model.AddHint(v[m.y[i]], bool(B[i]))
+            # int, not bool: some OR-Tools releases refuse a Python bool as a hint value
+            model.add_hint(v[m.x[i]], int(A[i]))
+            model.add_hint(v[m.y[i]], int(B[i]))
     solver = cp.CpSolver()
     solver.parameters.num_workers = NUM_WORKERS
     if notion is Notion.CLASSIC_R and is_dense(gd.net):
