@@ -24,9 +24,12 @@ def _lower_bounds() -> dict[str, Version]:
         if req.name in DEV_TOOLS:
             continue
         (spec,) = [s for s in req.specifier if s.operator == ">="]
-        bounds[req.name.lower()] = Version(spec.version)
+        names = [req.name.lower()]
         if "distributed" in req.extras:  # dask[distributed]: the same release of both
-            bounds["distributed"] = Version(spec.version)
+            names.append("distributed")
+        for name in names:
+            # a package named by several extras (pandas) has one bound in all of them
+            assert bounds.setdefault(name, Version(spec.version)) == Version(spec.version), name
     return bounds
 
 
