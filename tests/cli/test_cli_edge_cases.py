@@ -87,8 +87,10 @@ def test_deeply_nested_input_file_exits_2_with_one_line(tmp_path, capsys, name, 
 
 def test_deeply_nested_adversaries_list_exits_2_with_one_line(capsys):
     """A JSON --adversaries list nested thousands of levels deep is one stderr line naming
-    --adversaries and exit code 2."""
-    code = main(["simulate", _EXAMPLE, "--F", "1", "--adversaries", "[" * 5000 + "]" * 5000])
+    --adversaries and exit code 2. (Python 3.13's json reads 5,000 levels; 100,000 it
+    does not.)"""
+    deep = "[" * 100_000 + "]" * 100_000
+    code = main(["simulate", _EXAMPLE, "--F", "1", "--adversaries", deep])
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1 and "--adversaries: nested too deeply" in err
