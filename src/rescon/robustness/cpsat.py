@@ -101,9 +101,9 @@ def _solve(
     if hint is not None:
         A, B = ipc.swapped_hint(gd, hint, colored=notion is None or notion.colored)
         for i in range(gd.n):
-            # int, not bool: some OR-Tools releases refuse a Python bool as a hint value
-            model.add_hint(v[m.x[i]], int(A[i]))
-            model.add_hint(v[m.y[i]], int(B[i]))
+            # int, not bool: OR-Tools 9.9 refused a Python bool as a hint value
+            model.AddHint(v[m.x[i]], int(A[i]))
+            model.AddHint(v[m.y[i]], int(B[i]))
     solver = cp.CpSolver()
     solver.parameters.num_workers = NUM_WORKERS
     if notion is Notion.CLASSIC_R and is_dense(gd.net):
