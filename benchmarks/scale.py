@@ -15,7 +15,10 @@ average degree about 8) and k-circulant (offsets 1..4, degree 8) graphs at n = 2
 * ``colored F_total s``: seconds to a proven F_total with coloring (3 random colors) by
   rescon (exact / CP-SAT as above).
 
-Then the targets of issue 4: proven classic max r of random 10-regular graphs at n = 100 and
+Then the search order: classic F_total of random 8-regular graphs, n = 60 (seeds 1-3),
+with the figure search's climb of short proofs from the lower bound
+(:data:`rescon.robustness._ip_common.LADDER_SECONDS`) and without it (``LADDER_SECONDS = 0``,
+the order before), each capped at ``--cap-order`` (default 60 s). Then the targets of issue 4: proven classic max r of random 10-regular graphs at n = 100 and
 200, and proven colored F_total (3 colors, average degree 16, Erdos-Renyi) at n = 200.
 Every value is re-checked: the certificate must violate at value + 1.
 
@@ -85,17 +88,59 @@ def _verify(G, fig, name: str) -> str:
         return "unbounded"
     if fig.certificate is None:
         return f"{fig.value} (no certificate!)"
-    notion, r, s = (
-        ("classic_r", fig.value + 1, 1)
-        if name == "classic_r"
-        else ("colored_rs", fig.value + 2, fig.value + 2)
-    )
+    if name == "classic_r":
+        notion, r, s = "classic_r", fig.value + 1, 1
+    else:  # an F_total: the pair breaks (F + 2, F + 2)
+        notion = "classic_rs" if name == "classic_F" else "colored_rs"
+        r = s = fig.value + 2
     ok = verify_certificate(G, fig.certificate, notion, r, s)
     return f"{fig.value}" + ("" if ok else " (CERTIFICATE FAILS)")
 
 
 def _fmt(sec: float, proven: bool, cap: float) -> str:
     return f"{sec:8.2f}" if proven else f"   > {cap:g}"
+
+
+def _search_order(cap: float, misses: list[str]) -> None:
+    """Classic F_total of random 8-regular graphs (n = 60) with and without the climb of
+    short proofs from the lower bound, in this process."""
+    import networkx as nx
+
+    from rescon.network import as_network
+    from rescon.robustness import _ip_common as ipc
+    from rescon.robustness import cpsat
+
+    print(f"\nsearch order: classic F_total, random 8-regular n = 60, cap {cap:g} s")
+    print(f"{'seed':>4} {'climb off':>14} {'s':>8} {'climb on':>14} {'s':>8} {'speed-up':>9}")
+    default = ipc.LADDER_SECONDS
+    for seed in (1, 2, 3):
+        G = nx.random_regular_graph(8, 60, seed=seed)
+        net = as_network(G)
+        row = []
+        for ladder in (0.0, default):
+            ipc.LADDER_SECONDS = ladder
+            try:
+                t0 = time.perf_counter()
+                fig = cpsat.figure(net, "classic_F", time_limit=cap)
+                row.append((fig, time.perf_counter() - t0))
+            finally:
+                ipc.LADDER_SECONDS = default
+        (f0, t0_), (f1, t1) = row
+        if f0.proven and f1.proven and f0.value != f1.value:
+            misses.append(f"search order seed {seed}: values differ ({f0.value}, {f1.value})")
+        if not f1.proven:
+            misses.append(f"search order seed {seed}: F_total not proven within {cap:g} s")
+        # when the climb-off run hit its cap the speed-up is at least cap / (climb on)
+        if f1.proven:
+            sp = f"{t0_ / t1:8.1f}x" if f0.proven else f">{cap / t1:7.1f}x"
+        else:
+            sp = "     n/a"
+        print(
+            f"{seed:>4} {_verify(G, f0, 'classic_F'):>14} "
+            f"{_fmt(t0_, f0.proven, cap):>8} {_verify(G, f1, 'classic_F'):>14} "
+            f"{_fmt(t1, f1.proven, cap):>8} {sp:>9}",
+            flush=True,
+        )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -108,6 +153,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cap-baseline", type=float, default=None, help="seconds (default 60)")
     ap.add_argument("--cap", type=float, default=None, help="seconds per rescon figure (120)")
     ap.add_argument("--no-targets", action="store_true", help="skip the issue-4 target rows")
+    ap.add_argument("--no-order", action="store_true", help="skip the search-order rows")
+    ap.add_argument("--cap-order", type=float, default=60.0, help="seconds per search-order run")
     ap.add_argument(
         "--target-cap",
         type=float,
@@ -171,6 +218,9 @@ def main(argv: list[str] | None = None) -> int:
                 f"{sp:>9} {_verify(G, fc, 'colored_F'):>12} {_fmt(tc, fc.proven, cap_b):>9}",
                 flush=True,
             )
+
+    if not args.no_order and not args.quick:
+        _search_order(args.cap_order, misses)
 
     if not args.no_targets:
         import networkx as nx

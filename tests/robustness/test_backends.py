@@ -529,6 +529,57 @@ def test_a_failed_proof_from_below_searches_pairs_once_more():
     assert api.verify_certificate(G, fig.certificate, "classic_r", 2, 1)
 
 
+@pytest.mark.parametrize("quick_below", [True, False])
+def test_short_proofs_climb_from_below_before_the_top_gets_its_time(quick_below):
+    """The figure search first tries short proofs just above the lower bound and climbs
+    while they hold, so that a dear top one step above gets all the time left (not half of
+    it). When the first short proof fails, the climb stops there and the top comes next.
+    The stand-in ``decide`` records (p, seconds); the pool's pair ({0}, rest) gives the
+    upper bound 7 (degree 8) above the known lower bound 1."""
+    from rescon.robustness._ip_common import (
+        HOLDS,
+        LADDER_SECONDS,
+        UNKNOWN,
+        Clock,
+        GraphData,
+        PairPool,
+        search_figure,
+    )
+
+    gd = GraphData.of(as_network(two_halves()))
+    A = np.zeros(60, dtype=bool)
+    A[0] = True
+    calls = []
+
+    def decide(notion, r, s, t, hint):
+        calls.append((r, t))
+        if r < 7 and quick_below:
+            return HOLDS, None
+        return (HOLDS, None) if t > 60 else (UNKNOWN, None)
+
+    fig, _ = search_figure(
+        gd,
+        "classic_r",
+        decide,
+        PairPool(gd, [(A, ~A)]),
+        lo=1,
+        top=60,
+        clock=Clock(100.0),
+        steps_left=2,
+        method="test",
+        progress=False,
+    )
+    short = [t <= LADDER_SECONDS for _, t in calls]
+    if quick_below:
+        assert [p for p, _ in calls] == [2, 3, 4, 5, 6, 7]
+        assert short == [True] * 5 + [False]
+        assert calls[-1][1] > 60  # the top's proof had (nearly) the whole 100 s
+        assert fig.proven and fig.value == 7
+    else:
+        assert calls[0] == (2, LADDER_SECONDS) and calls[1][0] == 7 and not short[1]
+        assert 40 < calls[1][1] < 60  # the first proof at the top gets its share, as before
+
+
 @settings(max_examples=80, **SETTINGS)
 @given(
     colored_graphs(min_nodes=2, max_nodes=10),

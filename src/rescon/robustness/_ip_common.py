@@ -42,9 +42,11 @@ proves the notion without a solver. On a random 6-regular graph of 60 nodes the
 LeBlanc rows turned a (2, 2) proof from "undecided after 12 s" into 0.2 s.
 
 Searches (:func:`search_figure`): the heuristic pairs give the starting upper bound;
-decisions walk down from it (pairs are cheap to find, proofs dear), galloping after
-repeated pairs, and bisect once a lower bound is proven; a proof that fails at the top
-hands its remaining time to proofs from below, so the lower bound still rises.
+short proofs climb from the lower bound while they succeed (low proofs are often
+near-free), then decisions walk down from the upper bound (pairs are cheap to find, proofs
+dear), galloping after repeated pairs, and bisect once a lower bound is proven; a proof
+that fails at the top hands its remaining time to proofs from below, so the lower bound
+still rises.
 """
 
 from __future__ import annotations
@@ -75,6 +77,11 @@ INF = 1 << 30
 
 #: Seconds of the first, quick proof attempt before the costlier heuristic search runs.
 PROBE_SECONDS = 1.0
+
+#: Seconds of each short proof that climbs from the lower bound before the first proof at
+#: the top (see :func:`search_figure`); at most a twentieth of the time left. 0 turns the
+#: climb off (the baseline of ``benchmarks/scale.py``).
+LADDER_SECONDS = 0.25
 
 #: status strings of a decision
 HOLDS, VIOLATED, UNKNOWN = "holds", "violated", "unknown"
@@ -775,10 +782,11 @@ def search_figure(
 
     ``top`` holding means *unbounded* (SPEC §2: r = n with coloring, F = n for (F+1, F+1)).
     The pool supplies the starting upper bound; each decision either proves a lower bound
-    or yields a pair with a smaller first failure. With ``probe`` and ``intensify``, the
-    first decisions get only ``probe`` seconds; one left open triggers the (costlier)
-    heuristic ``intensify(seconds_left)`` for better pairs, and probing goes on while it
-    finds some. When a proof at the top fails with its full share, the remaining time goes
+    or yields a pair with a smaller first failure. Short proofs (``LADDER_SECONDS``) first
+    climb from ``lo`` while they succeed; then the decisions walk down from the top. With
+    ``probe`` and ``intensify``, the first of those get only ``probe`` seconds; one left
+    open triggers the (costlier) heuristic ``intensify(seconds_left)`` for better pairs,
+    and probing goes on while it finds some. When a proof at the top fails with its full share, the remaining time goes
     to proofs from below, so the lower bound still rises; the first of those left open
     (with ``intensify``: after half the time left) gets one more pair search before the
     rest. Returns the figure (bounds when the time runs out or ``decide`` is ``None``) and
@@ -817,6 +825,32 @@ def search_figure(
     ascending = False  # after a failed proof at the top: raise the lower bound instead
     probing = probe is not None and intensify is not None
     retried = intensify is None  # the pair search ran again while ascending
+
+    # Proofs low down are often near-free while the one at the top is dear: climb from the
+    # lower bound with short proofs first, so that a top left one step above the lower
+    # bound gets all the time left rather than a share. Random 8-regular graph, n = 60:
+    # F_total 1 is proven in 0.02 s and 2 in 42 s, which a 60 s limit missed when the top
+    # went first with half of it.
+    while decide is not None and LADDER_SECONDS > 0 and hi - lo >= 2 and not clock.expired():
+        left = clock.left()
+        status, pair = decide(
+            notion,
+            *params(lo + 1),
+            LADDER_SECONDS if left is None else min(LADDER_SECONDS, left / 20),
+            hp,
+        )
+        say(progress, method, f"{figure} at {lo + 1}: {status} (quick proof from below)")
+        if status == HOLDS:
+            lo += 1
+            continue
+        if status == VIOLATED:
+            assert pair is not None
+            pool.add(pair)
+            f = ffail(pair)
+            if f - 1 > lo:
+                raise SolverError(f"internal error: {figure} pair does not fail at {lo + 1}")
+            hi, hp = f - 1, pair
+        break
 
     def search_pairs() -> bool:
         """Run ``intensify``; True when it lowered the upper bound."""
