@@ -25,8 +25,10 @@ Methods
     >= 8 against >= 13 and >= 6), and
     ``"cpsat"`` on the others, where it is several times faster (G(40, 0.3): 1.5 s against
     6.6 s; random 10-regular n = 100: about 2.5 s).
-    If the CP-SAT backend cannot be imported, ``"exact"`` as long as the graph is within
-    ``EXACT_MAX_NODES``.
+    On sparse graphs of 27-30 nodes CP-SAT runs first with ``RESCUE_SHARE`` of the time
+    limit and the exact engine finishes what it left open (``method`` then reads
+    ``"cpsat+exact"``). If the CP-SAT backend cannot be imported, ``"exact"`` as long as
+    the graph is within ``EXACT_MAX_NODES``.
 
 Conventions (SPEC §2): a :class:`~rescon.robustness.results.Figure` with ``value=None``
 and ``proven=True`` is *unbounded*; ``0`` is an r that does not reach 1; ``-1`` an F that
@@ -35,12 +37,14 @@ does not reach 0. A "no" always carries a certificate in the user's labels.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import time
 from collections.abc import Callable, Hashable, Mapping
 from types import ModuleType
 from typing import Any
 
+from rescon import _interrupt
 from rescon._checks import check_bool
 from rescon.errors import GraphInputError, reraise_interrupt
 from rescon.network import Network, as_network
@@ -65,6 +69,8 @@ __all__ = [
     "AUTO_EXACT_DENSITY",
     "AUTO_EXACT_MAX_NODES",
     "METHODS",
+    "RESCUE_SECONDS",
+    "RESCUE_SHARE",
     "f_local",
     "f_total",
     "get_backend",
@@ -86,6 +92,17 @@ AUTO_EXACT_MAX_NODES = 26
 #: engine up to its limit and takes the MILP backend past it (the CP-SAT models of dense
 #: graphs prove little).
 AUTO_EXACT_DENSITY = 0.5
+
+
+#: ``method="auto"`` on sparse graphs of ``AUTO_EXACT_MAX_NODES + 1`` to ``EXACT_MAX_NODES``
+#: nodes runs CP-SAT first with this share of the time limit (``RESCUE_SECONDS`` without
+#: one) and gives what it leaves open to the exact engine: CP-SAT settles most such graphs
+#: in well under a second, but a few (circulants: classic F_total of C_30(1..4) left at
+#: [2, 3] after 60 s) resist it, where the exact engine takes a few seconds per classic
+#: pass at n = 30. With a time limit only the classic figures and notions are handed over
+#: (a colored pass takes about 45 s at n = 30 and is not cut short), without one all.
+RESCUE_SHARE = 0.5
+RESCUE_SECONDS = 10.0
 
 
 def is_dense(net: Network) -> bool:
@@ -142,6 +159,26 @@ def resolve_method(method: str, net: Network) -> str:
             f"and the CP-SAT backend is not available (pip install 'rescon[solvers]')"
         ) from None
     return "cpsat"
+
+
+def _rescue(
+    method: str, net: Network, time_limit: float | None, colored: bool
+) -> tuple[float, float | None] | None:
+    """``(CP-SAT seconds, deadline of the call)`` when ``"auto"`` hands what CP-SAT leaves
+    open to the exact engine (see ``RESCUE_SHARE``), else ``None``."""
+    from rescon.robustness.exact import EXACT_MAX_NODES
+
+    if method != "auto" or not AUTO_EXACT_MAX_NODES < net.n <= EXACT_MAX_NODES:
+        return None
+    if resolve_method(method, net) != "cpsat" or (colored and time_limit is not None):
+        return None
+    if time_limit is None:
+        return RESCUE_SECONDS, None
+    return RESCUE_SHARE * time_limit, time.perf_counter() + time_limit
+
+
+def _left(deadline: float | None) -> float | None:
+    return None if deadline is None else deadline - time.perf_counter()
 
 
 def get_backend(method: str, net: Network) -> ModuleType:
@@ -201,7 +238,18 @@ def is_robust(
     notion = parse_notion(notion)
     r_, s_ = check_params(notion, r, s)
     backend = get_backend(method, net)
-    return backend.check(net, notion, r_, s_, time_limit=time_limit, progress=progress)
+    plan = _rescue(method, net, time_limit, notion.colored)
+    if plan is None:
+        return backend.check(net, notion, r_, s_, time_limit=time_limit, progress=progress)
+    first, deadline = plan
+    res = backend.check(net, notion, r_, s_, time_limit=first, progress=progress)
+    left = _left(deadline)
+    if res.holds is not None or _interrupt.requested() or (left is not None and left <= 0):
+        return res
+    from rescon.robustness import exact
+
+    ex = exact.check(net, notion, r_, s_, progress=progress)
+    return dataclasses.replace(ex, method=f"{res.method}+exact", seconds=res.seconds + ex.seconds)
 
 
 def is_monochromatic_robust(
@@ -255,7 +303,20 @@ def robustness_report(
     net = as_network(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
     backend = get_backend(method, net)
-    return backend.report(net, time_limit=time_limit, progress=progress)
+    plan = _rescue(method, net, time_limit, colored=False)
+    if plan is None:
+        return backend.report(net, time_limit=time_limit, progress=progress)
+    first, deadline = plan
+    rep = backend.report(net, time_limit=first, progress=progress)
+    left = _left(deadline)
+    done = all(f.proven for f in rep.figures().values()) and rep.monochromatic_robust is not None
+    if done or _interrupt.requested() or (left is not None and left <= 0):
+        return rep
+    from rescon.robustness import exact
+
+    return exact.finish_report(
+        net, rep, colored=deadline is None, time_limit=left, progress=progress
+    )
 
 
 def _certificate_sets(certificate: Any) -> tuple[list, list]:
@@ -313,7 +374,24 @@ def _single_figure(method: str, net: Network, name: str, time_limit: float | Non
     """One figure from a backend that computes it alone (``figure``), else ``None``."""
     backend = get_backend(method, net)
     fn = getattr(backend, "figure", None)
-    return None if fn is None else fn(net, name, time_limit=time_limit)
+    if fn is None:
+        return None
+    plan = _rescue(method, net, time_limit, colored=name.startswith("colored"))
+    if plan is None:
+        return fn(net, name, time_limit=time_limit)
+    first, deadline = plan
+    fig = fn(net, name, time_limit=first)
+    left = _left(deadline)
+    if fig.proven or _interrupt.requested() or (left is not None and left <= 0):
+        return fig
+    from rescon.robustness import exact
+
+    colored = name.startswith("colored")
+    if name.endswith("_r"):
+        ex = exact.r_figure(net, colored=colored)
+    else:
+        ex = exact.f_total_figure(net, colored=colored, time_limit=left)
+    return exact.tighter(fig, ex, name)
 
 
 def _backend_figure(

@@ -53,6 +53,8 @@ from rescon.errors import GraphInputError, SolverError
 from rescon.network import Network
 from rescon.robustness.notions import Notion, check_params, pair_violates, parse_notion
 from rescon.robustness.results import (
+    S_AT_R0_NOTE,
+    S_WITHOUT_R_NOTE,
     SINGLE_NODE_NOTE,
     Certificate,
     CheckResult,
@@ -68,11 +70,13 @@ __all__ = [
     "exact_check",
     "exact_figures",
     "f_total_figure",
+    "finish_report",
     "max_s_value",
     "one_color_classic_pair",
     "r_figure",
     "report",
     "s_figure",
+    "tighter",
 ]
 
 #: Largest graph the exact engine accepts (one 2^n-byte buffer: 1 GiB at n = 30).
@@ -690,6 +694,132 @@ def exact_figures(net: Network, *, time_limit: float | None = None, progress: bo
         monochromatic_robust=mono,
         notes=notes,
         passes=eng.passes,
+    )
+
+
+def tighter(a: Figure, b: Figure, name: str) -> Figure:
+    """What two proven statements about one figure say together: the proven one where
+    either is, else the intersection of their bounds (with the certificate behind the
+    lower upper bound). Disjoint bounds are an internal error, never a silent pick."""
+    lo_a = -(1 << 30) if a.unbounded else a.lower
+    lo_b = -(1 << 30) if b.unbounded else b.lower
+
+    def within(f: Figure, lo: int, up: int | None) -> bool:
+        if f.unbounded:
+            return up is None
+        return f.value is not None and f.value >= lo and (up is None or f.value <= up)
+
+    for p, q, lo_q in ((a, b, lo_b), (b, a, lo_a)):
+        if p.proven and not within(p, lo_q, q.upper):
+            raise SolverError(f"internal error: the backends disagree on {name}: {p} vs {q}")
+    if b.proven:
+        return b
+    if a.proven:
+        return a
+    lo = max(a.lower, b.lower)
+    if a.upper is None or (b.upper is not None and b.upper < a.upper):
+        up, cert = b.upper, b.certificate
+    else:
+        up, cert = a.upper, a.certificate
+    if up is not None and lo > up:
+        raise SolverError(f"internal error: the backends disagree on {name}: {a} vs {b}")
+    return Figure.bounds(lo, up, cert)
+
+
+_CLASSIC = ("classic_r", "classic_s", "classic_F_total", "classic_F_local")
+_COLORED = ("colored_r", "colored_F_total", "colored_F_local")
+_BOUNDS_NOTE = "some figures are proven bounds only (see *_bounds)"
+
+
+def finish_report(
+    net: Network,
+    rep: RobustnessReport,
+    *,
+    colored: bool = True,
+    time_limit: float | None = None,
+    progress: bool = False,
+) -> RobustnessReport:
+    """``rep`` (of another backend) with its open figures computed by this engine: the
+    classic ones, and the colored ones too when ``colored`` (their passes cost about ten
+    classic ones: 45 s against 4 s at n = 30). ``time_limit`` is checked between passes;
+    what is proven on either side is kept (:func:`tighter`)."""
+    _check_size(net)
+    t0 = time.perf_counter()
+    deadline = None if time_limit is None else t0 + float(time_limit)
+
+    def stop() -> bool:
+        return _interrupt.requested() or (deadline is not None and time.perf_counter() > deadline)
+
+    figs = {k: getattr(rep, k) for k in (*_CLASSIC, *_COLORED)}
+    mono = rep.monochromatic_robust
+    finished: list[str] = []
+
+    def put(name: str, fig: Figure) -> None:
+        if not figs[name].proven:
+            finished.append(name)
+        figs[name] = tighter(figs[name], fig, name)
+
+    eng = _Engine(net, progress=progress)
+    if net.n >= 2 and any(not figs[k].proven for k in _CLASSIC) and not stop():
+        ((r_cl, p_cl),) = eng.keys([0])
+        c_cl = eng.certificate(p_cl, Notion.CLASSIC_R, r_cl + 1)
+        put("classic_r", Figure.exact(r_cl, c_cl))
+        put("classic_F_local", Figure.exact((r_cl - 1) // 2, c_cl))
+        if not figs["classic_s"].proven and r_cl == 0:
+            put("classic_s", Figure.exact(None))
+        elif not figs["classic_s"].proven and not stop():
+            m, pm = eng.sums(r_cl, False)
+            put(
+                "classic_s",
+                Figure.exact(
+                    None if m >= _INF else m,
+                    eng.certificate(pm, Notion.CLASSIC_RS, r_cl, m + 1) if m < _INF else None,
+                ),
+            )
+        if not figs["classic_F_total"].proven and not stop():
+            put("classic_F_total", _classic_f_total(eng, r_cl, p_cl, deadline))
+    if colored and net.n >= 2 and any(not figs[k].proven for k in _COLORED):
+        if (not figs["colored_r"].proven or mono is None) and not stop():
+            ((r_col, p_col),) = eng.keys([1])
+            mono = r_col >= _INF
+            if mono:
+                put("colored_r", Figure.exact(None))
+                put("colored_F_local", Figure.exact(None))
+            else:
+                c_r = eng.certificate(p_col, Notion.COLORED_R, r_col + 1)
+                put("colored_r", Figure.exact(r_col, c_r))
+                put("colored_F_local", Figure.exact((r_col - 1) // 2, c_r))
+        if not figs["colored_F_total"].proven and not stop():
+            ((r_2, p_2),) = eng.keys([2])
+            # with coloring valid sets only grow: the classic F_total is a lower bound
+            lo = max(figs["classic_F_total"].lower, figs["colored_F_total"].lower)
+            put("colored_F_total", _colored_f_total(eng, lo, r_2, p_2, deadline))
+    eng.release()
+    # the other backend's notes about what was open are rewritten for the merged figures
+    notes = [x for x in rep.notes if x != S_WITHOUT_R_NOTE and not x.endswith(_BOUNDS_NOTE)]
+    if figs["classic_r"].proven and figs["classic_r"].value == 0 and S_AT_R0_NOTE not in notes:
+        notes.append(S_AT_R0_NOTE)
+    if not figs["classic_s"].proven and not figs["classic_r"].proven:
+        notes.append(S_WITHOUT_R_NOTE)
+    if finished:
+        notes.append(
+            f"the exact engine took over what {rep.method} left open: "
+            + ", ".join(k.replace("_", ".", 1) for k in finished)
+        )
+    if not all(f.proven for f in figs.values()):
+        why = _interrupt.INTERRUPTED if _interrupt.requested() else "time limit reached"
+        notes.append(f"{why}: {_BOUNDS_NOTE}")
+    return RobustnessReport(
+        nodes=rep.nodes,
+        edges=rep.edges,
+        directed=rep.directed,
+        n_colors=rep.n_colors,
+        largest_class=rep.largest_class,
+        monochromatic_robust=mono,
+        method=f"{rep.method}+exact" if finished else rep.method,
+        seconds=rep.seconds + time.perf_counter() - t0,
+        notes=tuple(notes),
+        **figs,
     )
 
 
