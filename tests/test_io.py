@@ -165,9 +165,28 @@ def test_edgelist_percent_lines_are_comments(tmp_path, ext):
         write_graph(nx.Graph([("%a", "b")]), tmp_path / f"out{ext}")
 
 
-@pytest.mark.parametrize("sep", [";", "\t"])
+@pytest.mark.parametrize("ext", [".txt", ".csv"])
+def test_a_hash_inside_a_label_is_text_and_said_so(tmp_path, ext):
+    """Comments start at a '#' at the start of a line or after a space or tab, as in colors
+    files; cutting at any '#' read the triangle "n#1 n#2 ..." as one node without edges."""
+    sep = "," if ext == ".csv" else " "
+    p = tmp_path / f"g{ext}"
+    p.write_text(f"# a triangle\nn#1{sep}n#2  # first edge\nn#2{sep}n#3\nn#3{sep}n#1\t#x\n")
+    net = read_graph(p)
+    assert net.labels == ("n#1", "n#2", "n#3") and net.n_edges == 3
+    assert [x for x in net.notes if "'#'" in x] == [
+        "line 2: the '#' in 'n#1' is part of the label (a comment starts at a '#' at the "
+        "start of a line or after a space or tab; networkx.read_edgelist would cut the "
+        "label there)"
+    ]
+    p.write_text(f"a{sep}b # c#d\n")
+    assert read_graph(p).notes == ()
+
+
+@pytest.mark.parametrize("sep", [";", "\t", " "])
 def test_csv_edgelist_without_commas_is_refused(tmp_path, sep):
-    """A .csv separated by ';' or tabs was read as isolated nodes named 'a;b' (no edges)."""
+    """A .csv separated by ';', tabs or spaces was read as isolated nodes named 'a;b' (no
+    edges)."""
     p = tmp_path / "g.csv"
     p.write_text(f"a{sep}b\nb{sep}c\n")
     with pytest.raises(GraphInputError, match="line 1: .* has no comma"):
@@ -525,6 +544,10 @@ def test_colors_csv_malformed_rows(tmp_path):
     p.write_text("a,1\nb\n")
     with pytest.raises(GraphInputError, match=r"c\.csv.*line 2"):
         read_colors(p)
+    for row in ("c,", "c,,", "c,1,2", ",1"):
+        p.write_text(f"a,1\n{row}  # note\n")
+        with pytest.raises(GraphInputError, match=f"line 2: .* got '{row}'$"):
+            read_colors(p)
     p.write_text("a,1\na,2\n")
     with pytest.raises(GraphInputError, match=r"line 2: node 'a' has two colors"):
         read_colors(p)
@@ -1073,6 +1096,13 @@ def test_edge_list_extension_holding_another_format_is_refused(tmp_path, content
         p.write_text(content)
         with pytest.raises(GraphInputError, match=f"looks like {name}"):
             read_graph(p)
+    # a format given explicitly reads the file as asked, but says what it looks like
+    for fmt in ("edgelist", "csv"):
+        try:
+            notes = read_graph(tmp_path / "g.txt", fmt=fmt).notes
+        except GraphInputError:
+            continue  # refused for another reason (e.g. a header-only CSV): not silent
+        assert any(f"looks like {name}" in x and "read as an edge list" in x for x in notes)
 
 
 def test_csv_color_override_uses_the_graphs_own_color_values(tmp_path):

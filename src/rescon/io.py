@@ -494,17 +494,27 @@ _OTHER_FORMATS = (
 )
 
 
-def _refuse_other_format(text: str, path: Path) -> None:
-    """An edge list does not start like an XML, JSON or GML document: such a file under an
-    edge-list extension would otherwise be read as an edge list of its tokens. Only used
-    when the format came from the extension (``fmt="edgelist"`` reads the file as asked)."""
+def _other_format(text: str) -> tuple[str, str] | None:
+    """``(name, fmt)`` of the format the text starts like, if it is not an edge list."""
     head = text.lstrip("\ufeff \t\r\n")
     for pattern, name, fmt in _OTHER_FORMATS:
         if pattern.match(head):
-            raise GraphInputError(
-                f"{path}: the file looks like {name}, not an edge list; rename it with the "
-                f"right extension or pass --format {fmt} (fmt={fmt!r})"
-            )
+            return name, fmt
+    return None
+
+
+def _refuse_other_format(text: str, path: Path) -> None:
+    """An edge list does not start like an XML, JSON or GML document: such a file under an
+    edge-list extension would otherwise be read as an edge list of its tokens. Only used
+    when the format came from the extension (``fmt="edgelist"`` reads the file as asked,
+    with a note)."""
+    other = _other_format(text)
+    if other is not None:
+        name, fmt = other
+        raise GraphInputError(
+            f"{path}: the file looks like {name}, not an edge list; rename it with the "
+            f"right extension or pass --format {fmt} (fmt={fmt!r})"
+        )
 
 
 def _read_edgelist(
@@ -515,6 +525,12 @@ def _read_edgelist(
     if sniff:
         _refuse_other_format(text, path)
     notes: list[str] = []
+    other = None if sniff else _other_format(text)
+    if other is not None:
+        notes.append(
+            f"the file looks like {other[0]} but was read as an edge list, as asked; "
+            f"--format {other[1]} (fmt={other[1]!r}) reads it as {other[0]}"
+        )
     nodes: list[str] = []
     edges: list[tuple[str, str]] = []
     extra_cols = 0
@@ -522,7 +538,9 @@ def _read_edgelist(
     mark: bool | None = None
     comma_line: tuple[int, str] | None = None  # first one-token line holding a comma
 
-    def body_of(line: str) -> str:
+    inner_hash: list[tuple[int, str]] = []  # the first label with a '#' inside
+
+    def body_of(line: str, lineno: int) -> str:
         nonlocal percent
         stripped = line.lstrip()
         if stripped.startswith("%"):
@@ -536,7 +554,12 @@ def _read_edgelist(
                 )
             percent += 1
             return ""
-        return line.split("#", 1)[0]
+        # a comment starts at a '#' at the start of the line or after a space or tab, as in
+        # colors files: cutting at any '#' read the edge "n#1 n#2" as the self-loop n -- n
+        body = _strip_csv_comment(line) if csv_style else _strip_comment(line)
+        if "#" in body and not inner_hash:
+            inner_hash.append((lineno, next(t for t in re.split(r"[\s,]+", body) if "#" in t)))
+        return body
 
     swap = False  # a reversed header: each row is the edge second -> first
     if csv_style:
@@ -545,7 +568,7 @@ def _read_edgelist(
             m = _DIRECTED_MARK.match(line.strip())
             if m:
                 mark = m.group(1).lower() == "true"
-            body = body_of(line)
+            body = body_of(line, lineno)
             if body.strip():
                 rows.append((lineno, next(csv.reader([body]))))
         if rows:
@@ -588,7 +611,7 @@ def _read_edgelist(
                 m = _DIRECTED_MARK.match(line.strip())
                 if m:
                     mark = m.group(1).lower() == "true"
-                toks = body_of(line).split()
+                toks = body_of(line, lineno).split()
                 if toks:
                     yield lineno, toks
 
@@ -628,11 +651,11 @@ def _read_edgelist(
             "edge list is 'u v' per line (for comma-separated lists use .csv, or fmt='csv' / "
             "--format csv)"
         )
-    if csv_style and not edges:
+    if csv_style and not edges and mark is None:
         for ln, row in rows:
-            if len(row) == 1 and any(sep in row[0] for sep in (";", "\t")):
-                # every line one cell: a file separated by ';' or tabs came out as isolated
-                # nodes named "a;b", a graph without edges
+            if len(row) == 1 and any(sep in row[0].strip() for sep in (";", "\t", " ")):
+                # every line one cell: a file separated by ';', tabs or spaces came out as
+                # isolated nodes named "a;b", a graph without edges
                 raise GraphInputError(
                     f"{path}: line {ln}: {row[0].strip()!r} has no comma; a CSV edge list is "
                     "'u,v' per line (for tab- or space-separated lists use .tsv or .txt)"
@@ -646,6 +669,13 @@ def _read_edgelist(
         notes.append(f"ignored extra columns (e.g. weights) on {extra_cols} line(s)")
     if percent:
         notes.append(f"skipped {percent} line(s) starting with '%' as comments")
+    if inner_hash:
+        ln, tok = inner_hash[0]
+        notes.append(
+            f"line {ln}: the '#' in {tok!r} is part of the label (a comment starts at a '#' "
+            "at the start of a line or after a space or tab; networkx.read_edgelist would "
+            "cut the label there)"
+        )
     return g, notes
 
 
@@ -679,6 +709,15 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
         file (and line).
     """
     return _read_colors(path, nodes)[0]
+
+
+def _strip_comment(line: str) -> str:
+    """``line`` of a whitespace edge list without its comment: from a ``#`` at the start or
+    after a space or tab (a ``#`` inside a label is text)."""
+    for i, ch in enumerate(line):
+        if ch == "#" and (i == 0 or line[i - 1] in " \t"):
+            return line[:i]
+    return line
 
 
 def _strip_csv_comment(line: str) -> str:
@@ -738,9 +777,10 @@ def _read_colors(path: str | os.PathLike, nodes: Iterable[Hashable] | None) -> t
             ):
                 continue
         if len(row) != 2 or not row[0] or not row[1]:
+            # the row as written: a count of cells misled where empty ones were dropped
             raise GraphInputError(
-                f"colors file {str(p)!r} line {lineno}: expected two cells 'node,color', "
-                f"got {len(row)}"
+                f"colors file {str(p)!r} line {lineno}: expected two non-empty cells "
+                f"'node,color', got {body.strip()!r}"
             )
         node, color = row
         if node in out and out[node] != color:

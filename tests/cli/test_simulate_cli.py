@@ -128,6 +128,21 @@ def test_worst_case_blocks_and_robust_graph_says_none_exists(capsys, graph_file,
     keys = ("agreement", "agreement_step", "final_spread", "safety_held", "normal_min")
     assert all(k in d and d[k] is None for k in (*keys, "normal_max"))
     assert "no worst-case attack exists" in d["message"]
+    assert d["notes"] == []
+
+
+def test_worst_case_without_a_simulation_keeps_the_notes_on_the_input(capsys, tmp_path):
+    """What reading the file dropped is said in every output, also when the graph is robust
+    enough that nothing is simulated."""
+    p = tmp_path / "k4.txt"
+    p.write_text("a b\na c\na d\nb c\nb d\nc d\na a\nb a\n")
+    argv = (p, "--F", 0, "--adversaries", "worst-case")
+    code, out, _ = run_cli(capsys, *argv, "--json")
+    d = json.loads(out)
+    assert code == 0 and d["simulated"] is False
+    assert d["notes"] == ["ignored 1 self-loop(s)", "ignored 1 duplicate edge(s)"]
+    code, out, _ = run_cli(capsys, *argv)
+    assert code == 0 and "note: ignored 1 self-loop(s)" in out
 
 
 @pytest.mark.parametrize(

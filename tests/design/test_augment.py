@@ -171,10 +171,22 @@ def test_undecided_greedy_is_never_a_proven_minimum(monkeypatch, tmp_path, capsy
     G = nx.random_regular_graph(4, 32, seed=1)  # past the exact engine: greedy, solver checks
     res = min_edge_augmentation(G, "r=2", time_limit=5)
     assert (res.feasible, res.proven_optimal, res.k) == (None, False, 0)
+    assert res.reason.startswith("undecided: the checks ran out of time")  # for --json
     path = tmp_path / "g.graphml"
     write_graph(G, path)
     assert main(["augment", str(path), "--target", "r=2", "--time-limit", "5"]) == 1
     assert capsys.readouterr().out.startswith("undecided: the checks ran out of time")
+
+
+def test_added_edges_of_a_directed_graph_print_as_arrows(tmp_path, capsys):
+    from rescon.cli.main import main
+    from rescon.io import write_graph
+
+    path = tmp_path / "p.graphml"
+    write_graph(nx.DiGraph([("a", "b"), ("b", "c")]), path)
+    assert main(["augment", str(path), "--target", "r=2"]) == 0
+    out = capsys.readouterr().out
+    assert " -> " in out and " -- " not in out
 
 
 def test_augmented_network_keeps_the_callers_colors_and_edges_are_frozen():

@@ -96,8 +96,9 @@ def run(args) -> int:
             f"{head} {res.k} edge(s) ({res.method}; proven minimum: {res.proven_optimal}, "
             f"{res.seconds:.2f} s)"
         )
+        arrow = "->" if net.directed else "--"
         for u, v in res.added_edges:
-            print(f"  {u} -- {v}")
+            print(f"  {u} {arrow} {v}")
     if notes and not args.json:
         print("notes: " + "; ".join(notes))
     # an augmentation not proven to meet the target is not a success

@@ -220,9 +220,10 @@ def _read_init(path: str, match) -> dict:
     return out
 
 
-def _not_simulated(message: str) -> dict:
+def _not_simulated(message: str, notes) -> dict:
     """The --json object of a worst-case run that simulated nothing: the verdict keys are
-    null, so a script reading them finds them and can tell by ``simulated``."""
+    null, so a script reading them finds them and can tell by ``simulated``; ``notes``
+    (what reading the file dropped) as in every other output."""
     from rescon.consensus.result import VERDICT_KEYS
 
     return {
@@ -231,6 +232,7 @@ def _not_simulated(message: str) -> dict:
         "worst_case": None,
         "seed": None,
         "message": message,
+        "notes": list(notes),
     }
 
 
@@ -320,7 +322,10 @@ def run(args) -> int:
                 raise
             print(f"rescon simulate: undecided: {exc}", file=sys.stderr)
             if args.json:
-                print_json(_not_simulated(f"undecided: {exc}"))
+                print_json(_not_simulated(f"undecided: {exc}", net.notes))
+            else:
+                for note in net.notes:
+                    print(f"rescon simulate: note: {note}", file=sys.stderr)
             return 3
         if worst is None:
             notion = "with coloring " if args.algorithm == "rcpc" else ""
@@ -333,9 +338,11 @@ def run(args) -> int:
                 f"exists"
             )
             if args.json:
-                print_json(_not_simulated(msg))
+                print_json(_not_simulated(msg, net.notes))
             else:
                 print(msg)
+                for note in net.notes:
+                    print(f"note: {note}")
             unwritten = [f for f, v in (("--plot", args.plot), ("--save", args.save)) if v]
             if unwritten:
                 print(

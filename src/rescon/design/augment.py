@@ -64,6 +64,8 @@ class AugmentResult:
         Whether ``k`` is proven minimal.
     bound : int or None
         Proven lower bound on the number of edges needed.
+    reason : str or None
+        Why the target is unreachable (``feasible`` False) or undecided (None).
     """
 
     added_edges: tuple
@@ -100,6 +102,12 @@ class AugmentResult:
             "seconds": self.seconds,
             "notes": list(self.notes),
         }
+
+
+#: ``reason`` of an undecided result (``feasible`` None), for scripts reading the JSON.
+_UNDECIDED = (
+    "undecided: the checks ran out of time; the edges tried are not proven to meet the target"
+)
 
 
 def _candidates(net: Network) -> list[tuple[int, int]]:
@@ -319,7 +327,10 @@ def min_edge_augmentation(
     t0 = time.perf_counter()
     tgt = parse_target(target, classic=True)
     if tgt.maximize:
-        raise GraphInputError("min_edge_augmentation needs a yes/no target, not 'max:F_total'")
+        raise GraphInputError(
+            "an edge augmentation needs a yes/no target (F_total=F, F_local=F, rs=R,S or "
+            "r=R), not 'max:F_total'"
+        )
     if method not in _METHODS:
         raise GraphInputError(f"unknown method {method!r}; valid methods: {', '.join(_METHODS)}")
     time_limit = check_time_limit(time_limit)
@@ -391,7 +402,15 @@ def min_edge_augmentation(
         added, its, proven = _greedy(net, notion, r, s, deadline)
         # zero edges is the minimum only when the graph is proven to meet the target as is
         optimal = proven and len(added) == 0
-        return done(added, True if proven else None, optimal, 0, "heuristic", its)
+        return done(
+            added,
+            True if proven else None,
+            optimal,
+            0,
+            "heuristic",
+            its,
+            None if proven else _UNDECIDED,
+        )
     cg = _EdgeCegar(net, cands, notion, r, s)
     # cheap necessary pairs up front: each node or pair of nodes against the rest
     everyone = set(range(net.n))
@@ -432,6 +451,7 @@ def min_edge_augmentation(
                 cg.lower,
                 "heuristic",
                 its + g_its,
+                None if proven else _UNDECIDED,
                 notes=["time limit: exact search stopped, greedy answer given"],
             )
         added = [c for c, val in zip(cands, vals, strict=True) if val]

@@ -1061,7 +1061,9 @@ def min_colors(
     t0 = time.perf_counter()
     tgt = parse_target(target)
     if tgt.maximize:
-        raise GraphInputError("min_colors needs a yes/no target, not 'max:F_total'")
+        raise GraphInputError(
+            "the fewest colors need a yes/no target (e.g. F_total=F), not 'max:F_total'"
+        )
     time_limit = check_time_limit(time_limit)
     # its own colors play no part (partial ones included), as in design_coloring
     net = as_network(G, color_attr=None)
