@@ -18,7 +18,10 @@ average degree about 8) and k-circulant (offsets 1..4, degree 8) graphs at n = 2
 Then the search order: classic F_total of random 8-regular graphs, n = 60 (seeds 1-3),
 with the figure search's climb of short proofs from the lower bound
 (:data:`rescon.robustness._ip_common.LADDER_SECONDS`) and without it (``LADDER_SECONDS = 0``,
-the order before), each capped at ``--cap-order`` (default 60 s). Then the targets of issue 4: proven classic max r of random 10-regular graphs at n = 100 and
+the order before), each capped at ``--cap-order`` (default 60 s). Then the auto hand-over:
+full reports of the circulants C_n(1..4), n = 28 and 30, by CP-SAT alone and by
+``method="auto"`` (CP-SAT, then the exact engine on what it left open), same cap. Then
+the targets of issue 4: proven classic max r of random 10-regular graphs at n = 100 and
 200, and proven colored F_total (3 colors, average degree 16, Erdos-Renyi) at n = 200.
 Every value is re-checked: the certificate must violate at value + 1.
 
@@ -143,6 +146,40 @@ def _search_order(cap: float, misses: list[str]) -> None:
         )
 
 
+def _hand_over(cap: float, misses: list[str]) -> None:
+    """Full reports of circulants C_n(1..4) at n = 28 and 30 (sparse, past the exact
+    engine's auto limit): CP-SAT alone against ``method="auto"``, which hands what CP-SAT
+    leaves open to the exact engine, in this process."""
+    import networkx as nx
+
+    from rescon.robustness.api import robustness_report
+
+    def summary(rep) -> tuple[str, bool]:
+        figs = rep.figures().values()
+        opened = sum(not f.proven for f in figs)
+        return ("all proven" if not opened else f"{opened} open"), not opened
+
+    print(f"\nauto hand-over: full report of C_n(1..4), cap {cap:g} s")
+    print(f"{'n':>4} {'cpsat':>12} {'s':>8} {'auto':>12} {'s':>8} {'speed-up':>9}")
+    for n in (28, 30):
+        G = nx.circulant_graph(n, [1, 2, 3, 4])
+        row = []
+        for method in ("cpsat", "auto"):
+            t0 = time.perf_counter()
+            rep = robustness_report(G, method=method, time_limit=cap)
+            row.append((rep, time.perf_counter() - t0))
+        (r0, t0_), (r1, t1) = row
+        (s0, p0), (s1, p1) = summary(r0), summary(r1)
+        for k, f in r1.figures().items():
+            g = r0.figures()[k]
+            if f.proven and g.proven and f.value != g.value:
+                misses.append(f"hand-over n={n}: {k} differs ({g.value}, {f.value})")
+        if not p1:
+            misses.append(f"hand-over n={n}: {s1} after {cap:g} s")
+        sp = (f"{t0_ / t1:8.1f}x" if p0 else f">{cap / t1:7.1f}x") if p1 else "     n/a"
+        print(f"{n:>4} {s0:>12} {t0_:8.2f} {s1:>12} {t1:8.2f} {sp:>9}", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="n = 20, 30, 50 with short caps")
@@ -154,6 +191,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cap", type=float, default=None, help="seconds per rescon figure (120)")
     ap.add_argument("--no-targets", action="store_true", help="skip the issue-4 target rows")
     ap.add_argument("--no-order", action="store_true", help="skip the search-order rows")
+    ap.add_argument("--no-handover", action="store_true", help="skip the auto hand-over rows")
     ap.add_argument("--cap-order", type=float, default=60.0, help="seconds per search-order run")
     ap.add_argument(
         "--target-cap",
@@ -221,6 +259,8 @@ def main(argv: list[str] | None = None) -> int:
 
     if not args.no_order and not args.quick:
         _search_order(args.cap_order, misses)
+    if not args.no_handover and not args.quick:
+        _hand_over(args.cap_order, misses)
 
     if not args.no_targets:
         import networkx as nx

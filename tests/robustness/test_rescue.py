@@ -66,11 +66,12 @@ def _level(name: str, v: int):
     return "classic_rs", None, v + 1  # classic.s: r is the classic max r (the caller's)
 
 
-def test_with_a_time_limit_the_classic_figures_are_finished_and_colored_stay_bounds(
+def test_with_a_time_limit_the_classic_figures_are_finished_and_lift_the_colored_ones(
     monkeypatch, reference
 ):
     """With a limit only the classic passes run (a colored one can take 45 s at n = 30);
-    CP-SAT's colored bounds stand, and the notes say which figures are bounds."""
+    CP-SAT's colored bounds stand, raised to the exact classic figures, and the notes say
+    which figures are bounds."""
     monkeypatch.setattr(api, "RESCUE_SHARE", 0.0)
     rep = api.robustness_report(_circulant(), time_limit=600)
     assert rep.method == "cpsat+exact"
@@ -81,6 +82,9 @@ def test_with_a_time_limit_the_classic_figures_are_finished_and_colored_stay_bou
         assert fig.lower <= (ref.lower if ref.value is None else ref.value)
         if fig.upper is not None:
             assert ref.value is not None and ref.value <= fig.upper
+    # a colored figure is at least the classic one: the exact classic figures lift them
+    for kind in ("r", "F_total", "F_local"):
+        assert rep.figures()[f"colored.{kind}"].lower >= rep.figures()[f"classic.{kind}"].value
     if not all(f.proven for f in rep.figures().values()):
         assert any(x.endswith("bounds only (see *_bounds)") for x in rep.notes)
 

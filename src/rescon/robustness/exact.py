@@ -778,6 +778,11 @@ def finish_report(
             )
         if not figs["classic_F_total"].proven and not stop():
             put("classic_F_total", _classic_f_total(eng, r_cl, p_cl, deadline))
+    # a colored figure is at least the classic one (valid sets only grow with coloring):
+    # a classic figure proven here can close a colored one that CP-SAT left open
+    for col, cl in zip(_COLORED, ("classic_r", "classic_F_total", "classic_F_local"), strict=True):
+        if not figs[col].proven and not figs[cl].unbounded and figs[cl].lower > figs[col].lower:
+            put(col, Figure.bounds(figs[cl].lower, None))
     if colored and net.n >= 2 and any(not figs[k].proven for k in _COLORED):
         if (not figs["colored_r"].proven or mono is None) and not stop():
             ((r_col, p_col),) = eng.keys([1])
