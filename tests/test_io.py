@@ -1105,6 +1105,26 @@ def test_edge_list_extension_holding_another_format_is_refused(tmp_path, content
         assert any(f"looks like {name}" in x and "read as an edge list" in x for x in notes)
 
 
+def test_a_partial_colors_file_is_merged_with_a_note(tmp_path):
+    """A colors file over a colored graph overrides node by node; one naming only some
+    nodes (or none) says so, as it changes less than it seems. A full one needs no note."""
+    G = nx.path_graph(4)
+    nx.set_node_attributes(G, {0: "a", 1: "b", 2: "a", 3: "b"}, "color")
+    path = tmp_path / "p.graphml"
+    nx.write_graphml(G, path)
+    for content, k in (('{"1": "A"}', 1), ("{}", 0)):
+        c = tmp_path / "c.json"
+        c.write_text(content)
+        net = read_graph(path, colors=c)
+        assert net.coloring()["0"] == "a"
+        assert f"gives the colors of {k} of 4 nodes; the others keep the graph's 'color'" in (
+            " ".join(net.notes)
+        )
+    c.write_text('{"0": "x", "1": "x", "2": "y", "3": "y"}')
+    assert read_graph(path, colors=c).notes == ()
+    assert "the colors mapping gives" in read_graph(path, colors={"1": "A"}).notes[0]
+
+
 def test_csv_color_override_uses_the_graphs_own_color_values(tmp_path):
     """A CSV cell is text: overriding one node of a graph whose colors are integers with
     "1" gives the graph's color 1, not a third color "1"."""

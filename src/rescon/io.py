@@ -977,6 +977,13 @@ def read_graph(
         net = as_network(g, color_attr=color_attr, colors=mapping)
     except GraphInputError as exc:
         raise GraphInputError(f"{source}: {exc}") from None
+    if mapping is not None and color_attr is not None and len(mapping) < g.number_of_nodes():
+        # merged node by node: say so, a partial (or empty) file changed less than it seems
+        notes.append(
+            f"{'the colors mapping' if csource == 'colors' else csource} gives the colors "
+            f"of {len(mapping)} of {g.number_of_nodes()} nodes; "
+            f"the others keep the graph's {color_attr!r} attribute"
+        )
     if notes:
         net = replace(net, notes=tuple(notes) + net.notes)
     return net

@@ -157,6 +157,8 @@ def test_worst_case_without_a_simulation_keeps_the_notes_on_the_input(capsys, tm
         (["--attack", "nope"], "unknown attack 'nope'"),
         (["--adversaries", "n0,n1", "--model", "local"], "F-local model allows at most F=1"),
         (["--adversaries", "n0,n0"], "--adversaries: node 'n0' is listed twice"),
+        (["--adversaries", "n0,,n2"], "--adversaries: an empty entry in 'n0,,n2'"),
+        (["--adversaries", "n0,"], "--adversaries: an empty entry in 'n0,'"),
         (["--adversaries", '["n0", "n0"]'], "--adversaries: node 'n0' is listed twice"),
         (["--tol", "-1"], "--tol must be a finite number >= 0"),
         (["--tol", "nan"], "--tol must be a finite number >= 0"),

@@ -162,7 +162,13 @@ def _adversary_labels(text: str, net, match) -> list:
     from rescon.io import LabelMatcher
 
     if not text.lstrip().startswith("["):
-        tokens = [t.strip() for t in text.split(",") if t.strip()]
+        tokens = [t.strip() for t in text.split(",")] if text.strip() else []
+        if "" in tokens:
+            # "1,,3" is a typo more likely than a list of two: it read as 1, 3
+            raise GraphInputError(
+                f"--adversaries: an empty entry in {text!r}; list node labels separated by "
+                "commas (a label with a comma needs a JSON list)"
+            )
         return _once([match.find(t, "--adversaries") for t in tokens])
     try:
         with refuse_deep_nesting("--adversaries"):
