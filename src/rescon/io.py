@@ -714,6 +714,8 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
 def _strip_comment(line: str) -> str:
     """``line`` of a whitespace edge list without its comment: from a ``#`` at the start or
     after a space or tab (a ``#`` inside a label is text)."""
+    if "#" not in line:  # the usual line, at C speed
+        return line
     for i, ch in enumerate(line):
         if ch == "#" and (i == 0 or line[i - 1] in " \t"):
             return line[:i]
@@ -724,6 +726,8 @@ def _strip_csv_comment(line: str) -> str:
     """``line`` without its comment: from a ``#`` at the start or after a space or tab,
     outside quotes. A ``#`` that opens a cell (``a,#ff0000``, the usual way to write a
     color) or sits inside one is text: cutting there left the row one cell short."""
+    if "#" not in line:  # the usual line, at C speed
+        return line
     quoted = False
     for i, ch in enumerate(line):
         if ch == '"':
