@@ -41,6 +41,7 @@ IEEE JSAC 2013; Ghawash & Abbas, Definitions 4-6.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import threading
 import time
@@ -814,12 +815,8 @@ def finish_report(
     if not all(f.proven for f in figs.values()):
         why = _interrupt.INTERRUPTED if _interrupt.requested() else "time limit reached"
         notes.append(f"{why}: {_BOUNDS_NOTE}")
-    return RobustnessReport(
-        nodes=rep.nodes,
-        edges=rep.edges,
-        directed=rep.directed,
-        n_colors=rep.n_colors,
-        largest_class=rep.largest_class,
+    return dataclasses.replace(
+        rep,
         monochromatic_robust=mono,
         method=f"{rep.method}+exact" if finished else rep.method,
         seconds=rep.seconds + time.perf_counter() - t0,
