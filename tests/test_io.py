@@ -1212,6 +1212,42 @@ def test_graphml_edge_without_an_endpoint_is_refused(tmp_path, edge, missing):
     assert str(p) in str(info.value)
 
 
+def test_graphml_two_values_of_one_key_and_a_bad_boolean_name_the_element(tmp_path):
+    """networkx keeps the last of two <data> of one key (a node with two colors got the
+    second without a word) and says only KeyError('maybe') for a boolean 'maybe'."""
+    head = (
+        '<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+        '<key id="c" for="node" attr.name="color" attr.type="string"/>'
+        '<key id="w" for="edge" attr.name="ok" attr.type="boolean"/>'
+        '<graph edgedefault="undirected">'
+    )
+    p = tmp_path / "d.graphml"
+    for body, needle in (
+        (
+            '<node id="a"><data key="c">red</data><data key="c">blue</data></node>'
+            '<node id="b"/><edge source="a" target="b"/>',
+            "node 'a' has two values for 'color': 'red' and 'blue'",
+        ),
+        (
+            '<node id="a"/><node id="b"/><edge source="a" target="b"><data key="w">maybe'
+            "</data></edge>",
+            "edge ('a', 'b'): a <data> value does not fit its key's attr.type ('maybe')",
+        ),
+    ):
+        p.write_text(f"{head}{body}</graph></graphml>")
+        with pytest.raises(GraphInputError) as info:
+            read_graph(p)
+        assert str(info.value) == f"{p}: {needle}"
+    # the same value twice is harmless
+    p.write_text(
+        f'{head}<node id="a"><data key="c">red</data><data key="c">red</data></node>'
+        '<node id="b"><data key="c">red</data></node>'
+        '<edge source="a" target="b"><data key="w">true</data></edge>'
+        "</graph></graphml>"
+    )
+    assert read_graph(p).n == 2
+
+
 def test_a_node_declared_twice_alike_is_merged_with_a_note(tmp_path):
     """Two identical declarations of one node are harmless: merged, with a note."""
     p = tmp_path / "ok.json"

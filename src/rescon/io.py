@@ -173,6 +173,14 @@ def _decode(data: bytes, path: Path, what: str) -> str:
 
 
 # ---------------------------------------------------------------------------- readers
+def _element(el) -> str:
+    """A GraphML element as an error names it: ``node 'a'``, ``edge ('a', 'b')``."""
+    tag = el.tag.rsplit("}", 1)[-1]
+    if el.get("id") is None and tag == "edge":
+        return f"edge ({el.get('source')!r}, {el.get('target')!r})"
+    return f"{tag} {el.get('id')!r}"
+
+
 def _read_graphml(data: bytes, path: Path):
     import defusedxml.ElementTree as DET
     from defusedxml import DefusedXmlException
@@ -202,7 +210,26 @@ def _read_graphml(data: bytes, path: Path):
             ]
 
         def decode_data_elements(self, graphml_keys, obj_xml):
-            data = super().decode_data_elements(graphml_keys, obj_xml)
+            # networkx keeps the last of two <data> of one key: a node with two colors
+            # would silently get the second
+            seen: dict = {}
+            for el in obj_xml.findall(f"{{{self.NS_GRAPHML}}}data"):
+                k, text = el.get("key"), (el.text or "").strip()
+                if k in seen and seen[k] != text:
+                    name = graphml_keys.get(k, {}).get("name", k)
+                    raise GraphInputError(
+                        f"{path}: {_element(obj_xml)} has two values for {name!r}: "
+                        f"{seen[k]!r} and {text!r}"
+                    )
+                seen[k] = text
+            try:
+                data = super().decode_data_elements(graphml_keys, obj_xml)
+            except (KeyError, ValueError, TypeError) as exc:
+                # networkx says only KeyError('maybe') for a boolean key holding "maybe"
+                raise GraphInputError(
+                    f"{path}: {_element(obj_xml)}: a <data> value does not fit its key's "
+                    f"attr.type ({exc})"
+                ) from None
             # networkx reads an empty <data> as "" whatever the key's type: for an int,
             # double or boolean key that is no value (a node without a color, or the key's
             # <default>), not a color "" of its own next to the numbers
@@ -242,6 +269,8 @@ def _read_graphml(data: bytes, path: Path):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             graphs = reader.read_tree(root)
+    except GraphInputError:
+        raise
     except (nx.NetworkXError, ValueError, KeyError, TypeError) as exc:
         raise GraphInputError(f"{path}: invalid GraphML: {exc}") from None
     except AttributeError:
@@ -270,6 +299,8 @@ def _read_graphml(data: bytes, path: Path):
             raise GraphInputError(f"{path}: node #{k} of the GraphML file has no 'id'")
         try:
             attrs = {**node_defaults, **reader.decode_data_elements(keys, nd)}
+        except GraphInputError:
+            raise
         except (nx.NetworkXError, ValueError, KeyError, TypeError) as exc:
             raise GraphInputError(f"{path}: invalid GraphML: {exc}") from None
         decls.append((nd.get("id"), attrs))
