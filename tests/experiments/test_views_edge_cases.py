@@ -113,3 +113,15 @@ def test_binned_attr_says_whether_x_was_cut():
     assert views.aggregate(df, "F", "agreement_rate", bins=2).attrs["binned"] is True
     assert views.aggregate(df, "algorithm", "agreement_rate", bins=2).attrs["binned"] is False
     assert views.aggregate(df, "F", "agreement_rate").attrs["binned"] is False
+
+
+def test_bins_are_reported_at_their_true_centres():
+    """Equal-width bins over [min, max] are reported at their centres: x = 0..7 in 3 bins
+    at 7/6, 3.5 and 35/6 (pandas pads its first edge by 0.1%, which put the first label
+    at 1.1632 instead of 1.1667). One value only: reported at that value."""
+    df = pd.DataFrame({"k": [float(v) for v in range(8)], "y": [1.0] * 8})
+    t = views.aggregate(df, "k", "y", bins=3)
+    assert t["k"].tolist() == pytest.approx([7 / 6, 3.5, 35 / 6], rel=1e-12)
+    assert t["count"].tolist() == [3, 2, 3]
+    one = views.aggregate(pd.DataFrame({"k": [2.5] * 4, "y": [1.0] * 4}), "k", "y", bins=3)
+    assert one["k"].tolist() == [2.5] and one["count"].tolist() == [4]

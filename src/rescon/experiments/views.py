@@ -348,8 +348,20 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
         and (bins is not None or xs.nunique() > 30)
     )
     if binned:
-        cut = pd.cut(xs.astype(float), bins=bins or 10)
-        xs = cut.map(lambda iv: iv.mid).astype(float)
+        import numpy as np
+
+        # bins by their index, reported at the true centres of equal-width bins over
+        # [min, max]: pandas pads its edges by 0.1%, which put the labels at 2.3325 for 2.3333
+        fx = xs.astype(float)
+        k = bins or 10
+        codes = pd.cut(fx, bins=k, labels=False)
+        lo, hi = float(fx.min()), float(fx.max())
+        if hi > lo:
+            edges = np.linspace(lo, hi, k + 1)
+            centres = (edges[:-1] + edges[1:]) / 2
+        else:  # one value: every row falls in the middle bin, which is centred on it
+            centres = np.full(k, lo)
+        xs = pd.Series(centres[codes.to_numpy(dtype=int)], index=fx.index)
     work["_x"] = xs.to_numpy()
     keys = ["_x"]
     if by is not None:
