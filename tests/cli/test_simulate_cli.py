@@ -185,6 +185,11 @@ def test_bad_init_file_exits_2(capsys, graph_file, tmp_path):
     missing = tmp_path / "nope.json"
     code, _, err = run_cli(capsys, graph_file, "--F", 1, "--init", missing)
     assert code == 2 and err.strip().endswith(f"--init {missing}: No such file or directory")
+    # a value the engine refuses names the file too, not the Python parameter `init`
+    init.write_text('{"n0": NaN}')
+    code, _, err = run_cli(capsys, graph_file, "--F", 1, "--init", init)
+    assert code == 2
+    assert err.strip().endswith(f"--init {init}: the value for node 'n0' is not finite (nan)")
 
 
 def test_init_file_naming_a_node_twice_is_refused(capsys, graph_file, tmp_path):
@@ -390,6 +395,7 @@ def test_save_refuses_labels_that_would_repeat_a_csv_column(tmp_path, capsys):
     out = tmp_path / "t.csv"
     code, _, err = run_cli(capsys, p, "--F", 1, "--adversaries", "a", "--save", out)
     assert code == 2 and "'step'" in err and not out.exists()
+    assert err.startswith(f"rescon simulate: error: --save {out}: ") and "to_pandas" not in err
     res = simulate(nx.complete_graph([1, "1", "x"]), F=0, steps=2, seed=0)
     with pytest.raises(GraphInputError, match="share its column name '1'"):
         res.to_csv(tmp_path / "u.csv")

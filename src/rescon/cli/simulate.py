@@ -291,7 +291,13 @@ def run(args) -> int:
     if args.save:
         from rescon.consensus.result import check_csv_labels
 
-        check_csv_labels(net.labels)  # before the run, which would be lost otherwise
+        try:
+            check_csv_labels(net.labels)  # before the run, which would be lost otherwise
+        except GraphInputError as exc:
+            # to_pandas(), the library's way out, is no flag: name the file instead
+            raise GraphInputError(
+                f"--save {args.save}: " + str(exc).replace(" or use to_pandas()", "")
+            ) from None
     from rescon.io import LabelMatcher
 
     match = LabelMatcher(net.labels, text=True)
@@ -373,24 +379,32 @@ def run(args) -> int:
         seed, drawn = None, False
     else:
         seed, drawn = resolve_seed(args.seed)
-    result = simulate(
-        net,
-        algorithm=args.algorithm,
-        F=args.F,
-        adversaries=adversaries,
-        model=args.model,
-        attack=attack,
-        steps=args.steps,
-        seed=seed,
-        init=init,
-        tol=args.tol,
-        byzantine=True if args.byzantine else None,
-        allow_any_adversaries=allow,
-        early_stop=args.early_stop,
-        # only --save and --plot read the trajectories; without them a long run needs
-        # O(steps) memory, not O(steps * n)
-        keep_trajectories=bool(args.save or args.plot),
-    )
+    try:
+        result = simulate(
+            net,
+            algorithm=args.algorithm,
+            F=args.F,
+            adversaries=adversaries,
+            model=args.model,
+            attack=attack,
+            steps=args.steps,
+            seed=seed,
+            init=init,
+            tol=args.tol,
+            byzantine=True if args.byzantine else None,
+            allow_any_adversaries=allow,
+            early_stop=args.early_stop,
+            # only --save and --plot read the trajectories; without them a long run needs
+            # O(steps) memory, not O(steps * n)
+            keep_trajectories=bool(args.save or args.plot),
+        )
+    except GraphInputError as exc:
+        # the engine names the parameter `init`; on the command line it is a file
+        if args.init and str(exc).startswith("`init` value"):
+            raise GraphInputError(
+                f"--init {args.init}: the value" + str(exc)[len("`init` value") :]
+            ) from None
+        raise
     if args.save:
         result.to_csv(args.save)
     if args.plot:
