@@ -104,6 +104,14 @@ def _fmt(sec: float, proven: bool, cap: float) -> str:
     return f"{sec:8.2f}" if proven else f"   > {cap:g}"
 
 
+def _speedup(t_base: float, base_proven: bool, t_new: float, new_proven: bool, cap: float):
+    """Baseline seconds over rescon's; at least cap / rescon's when the baseline hit its
+    cap; n/a when rescon proved nothing."""
+    if not new_proven:
+        return "     n/a"
+    return f"{t_base / t_new:8.1f}x" if base_proven else f">{cap / t_new:7.1f}x"
+
+
 def _search_order(cap: float, misses: list[str]) -> None:
     """Classic F_total of random 8-regular graphs (n = 60) with and without the climb of
     short proofs from the lower bound, in this process."""
@@ -133,11 +141,7 @@ def _search_order(cap: float, misses: list[str]) -> None:
             misses.append(f"search order seed {seed}: values differ ({f0.value}, {f1.value})")
         if not f1.proven:
             misses.append(f"search order seed {seed}: F_total not proven within {cap:g} s")
-        # when the climb-off run hit its cap the speed-up is at least cap / (climb on)
-        if f1.proven:
-            sp = f"{t0_ / t1:8.1f}x" if f0.proven else f">{cap / t1:7.1f}x"
-        else:
-            sp = "     n/a"
+        sp = _speedup(t0_, f0.proven, t1, f1.proven, cap)
         print(
             f"{seed:>4} {_verify(G, f0, 'classic_F'):>14} "
             f"{_fmt(t0_, f0.proven, cap):>8} {_verify(G, f1, 'classic_F'):>14} "
@@ -176,7 +180,7 @@ def _hand_over(cap: float, misses: list[str]) -> None:
                 misses.append(f"hand-over n={n}: {k} differs ({g.value}, {f.value})")
         if not p1:
             misses.append(f"hand-over n={n}: {s1} after {cap:g} s")
-        sp = (f"{t0_ / t1:8.1f}x" if p0 else f">{cap / t1:7.1f}x") if p1 else "     n/a"
+        sp = _speedup(t0_, p0, t1, p1, cap)
         print(f"{n:>4} {s0:>12} {t0_:8.2f} {s1:>12} {t1:8.2f} {sp:>9}", flush=True)
 
 
@@ -234,11 +238,7 @@ def main(argv: list[str] | None = None) -> int:
             fc, tc = _best(net, "colored_F", cap_b)
             if base.proven and fig.proven and base.value != fig.value:
                 print(f"MISMATCH {fam} n={n}: UP {base.value} vs rescon {fig.value}")
-            # when (a) hit its cap the speed-up is at least cap / (b)
-            if fig.proven:
-                sp = f"{ta / tb:8.1f}x" if base.proven else f">{cap_a / tb:7.1f}x"
-            else:
-                sp = "     n/a"
+            sp = _speedup(ta, base.proven, tb, fig.proven, cap_a)
             if fig.proven and ta > 1 and base.proven and ta / tb < 50:
                 misses.append(f"{fam} n={n}: speed-up {sp.strip()} < 50x")
             elif fig.proven and not base.proven and cap_a / tb < 50:

@@ -569,10 +569,10 @@ def _read_edgelist(
     mark: bool | None = None
     comma_line: tuple[int, str] | None = None  # first one-token line holding a comma
 
-    inner_hash: list[tuple[int, str]] = []  # the first label with a '#' inside
+    inner_hash: tuple[int, str] | None = None  # (line, label): the first with a '#' inside
 
     def body_of(line: str, lineno: int) -> str:
-        nonlocal percent
+        nonlocal percent, inner_hash
         stripped = line.lstrip()
         if stripped.startswith("%"):
             # KONECT and networkrepository comment lines: read as edges, "% 1234 567" was
@@ -588,8 +588,8 @@ def _read_edgelist(
         # a comment starts at a '#' at the start of the line or after a space or tab, as in
         # colors files: cutting at any '#' read the edge "n#1 n#2" as the self-loop n -- n
         body = _strip_csv_comment(line) if csv_style else _strip_comment(line)
-        if "#" in body and not inner_hash:
-            inner_hash.append((lineno, next(t for t in re.split(r"[\s,]+", body) if "#" in t)))
+        if "#" in body and inner_hash is None:
+            inner_hash = (lineno, next(t for t in re.split(r"[\s,]+", body) if "#" in t))
         return body
 
     swap = False  # a reversed header: each row is the edge second -> first
@@ -700,8 +700,8 @@ def _read_edgelist(
         notes.append(f"ignored extra columns (e.g. weights) on {extra_cols} line(s)")
     if percent:
         notes.append(f"skipped {percent} line(s) starting with '%' as comments")
-    if inner_hash:
-        ln, tok = inner_hash[0]
+    if inner_hash is not None:
+        ln, tok = inner_hash
         notes.append(
             f"line {ln}: the '#' in {tok!r} is part of the label (a comment starts at a '#' "
             "at the start of a line or after a space or tab; networkx.read_edgelist would "

@@ -292,12 +292,10 @@ def run(args) -> int:
         from rescon.consensus.result import check_csv_labels
 
         try:
-            check_csv_labels(net.labels)  # before the run, which would be lost otherwise
+            # before the run, which would be lost otherwise
+            check_csv_labels(net.labels, remedy="relabel the node")
         except GraphInputError as exc:
-            # to_pandas(), the library's way out, is no flag: name the file instead
-            raise GraphInputError(
-                f"--save {args.save}: " + str(exc).replace(" or use to_pandas()", "")
-            ) from None
+            raise GraphInputError(f"--save {args.save}: {exc}") from None
     from rescon.io import LabelMatcher
 
     match = LabelMatcher(net.labels, text=True)

@@ -42,9 +42,10 @@ VERDICT_KEYS = (
 )
 
 
-def check_csv_labels(labels) -> None:
+def check_csv_labels(labels, *, remedy: str = "relabel the node or use to_pandas()") -> None:
     """Refuse node labels that would make the CSV's header ambiguous: one printing as
-    ``step`` (the step column) or two printing alike (the int 1 and the string "1")."""
+    ``step`` (the step column) or two printing alike (the int 1 and the string "1");
+    ``remedy`` ends the message (the CLI has no to_pandas())."""
     from rescon._labels import printed_twice
 
     lab = printed_twice(["step", *labels])
@@ -52,8 +53,7 @@ def check_csv_labels(labels) -> None:
         name = str(lab)
         what = "the step column" if name == "step" else "another node's column"
         raise GraphInputError(
-            f"CSV export: node {lab!r} would share its column name {name!r} with {what}; "
-            "relabel the node or use to_pandas()"
+            f"CSV export: node {lab!r} would share its column name {name!r} with {what}; {remedy}"
         )
 
 

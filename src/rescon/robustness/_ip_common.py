@@ -786,10 +786,10 @@ def search_figure(
     climb from ``lo`` while they succeed; then the decisions walk down from the top. With
     ``probe`` and ``intensify``, the first of those get only ``probe`` seconds; one left
     open triggers the (costlier) heuristic ``intensify(seconds_left)`` for better pairs,
-    and probing goes on while it finds some. When a proof at the top fails with its full share, the remaining time goes
-    to proofs from below, so the lower bound still rises; the first of those left open
-    (with ``intensify``: after half the time left) gets one more pair search before the
-    rest. Returns the figure (bounds when the time runs out or ``decide`` is ``None``) and
+    and probing goes on while it finds some. When a proof at the top fails with its full
+    share, the remaining time goes to proofs from below, so the lower bound still rises;
+    the first of those left open (with ``intensify``: after half the time left) gets one
+    more pair search before the rest. Returns the figure (bounds when the time runs out or ``decide`` is ``None``) and
     the pair behind its upper bound.
     """
     if figure.startswith("classic_s@"):
@@ -826,6 +826,17 @@ def search_figure(
     probing = probe is not None and intensify is not None
     retried = intensify is None  # the pair search ran again while ascending
 
+    def take_pair(pair: Pair | None, p: int) -> None:
+        """A decision at ``p`` found ``pair``: it sets the upper bound (and goes to the
+        pool, for the hints of later decisions)."""
+        nonlocal hi, hp
+        assert pair is not None
+        pool.add(pair)
+        f = ffail(pair)
+        if f - 1 >= p:
+            raise SolverError(f"internal error: {figure} pair does not fail at {p}")
+        hi, hp = f - 1, pair
+
     # Proofs low down are often near-free while the one at the top is dear: climb from the
     # lower bound with short proofs first, so that a top left one step above the lower
     # bound gets all the time left rather than a share. Random 8-regular graph, n = 60:
@@ -844,12 +855,7 @@ def search_figure(
             lo += 1
             continue
         if status == VIOLATED:
-            assert pair is not None
-            pool.add(pair)
-            f = ffail(pair)
-            if f - 1 > lo:
-                raise SolverError(f"internal error: {figure} pair does not fail at {lo + 1}")
-            hi, hp = f - 1, pair
+            take_pair(pair, lo + 1)
         break
 
     def search_pairs() -> bool:
@@ -898,12 +904,7 @@ def search_figure(
             bisect = True
         elif status == VIOLATED:
             streak += 1
-            assert pair is not None
-            pool.add(pair)
-            f = ffail(pair)
-            if f - 1 >= p:
-                raise SolverError(f"internal error: {figure} pair does not fail at {p}")
-            hi, hp = f - 1, pair
+            take_pair(pair, p)
         elif probing:
             # a quick proof failed: spend the heuristic budget; when it lowers the bound,
             # probe again (the new bound is often provable at once), else decide for real
