@@ -1178,6 +1178,34 @@ def _edgelist_token(label: Any, path: Path, sep: str) -> str:
     return s
 
 
+def check_labels_writable(
+    labels: Iterable[Any], path: str | os.PathLike, *, fmt: str | None = None
+) -> None:
+    """Refuse node labels that :func:`write_graph` could not write to ``path`` so that
+    they read back as themselves: labels printing alike in a text-label format, and
+    labels an edge-list line cannot hold.
+
+    The commands that search before they write (design, grow, augment) call it on the
+    input's labels first, so a clash ends the run before the search, not after it.
+    """
+    p = Path(path)
+    kind = output_format(p, fmt)
+    if kind == "json":
+        return
+    sep = "," if _is_csv(p, fmt) else " "
+    # these formats store labels as text: two labels printing alike would merge
+    seen: dict[str, Any] = {}
+    for lab in labels:
+        other = seen.setdefault(str(lab), lab)
+        if other is not lab and other != lab:
+            raise GraphInputError(
+                f"{p}: node labels {other!r} and {lab!r} are both written as {str(lab)!r} "
+                f"in {kind}; use node-link JSON (.json) or distinct labels"
+            )
+        if kind == "edgelist":
+            _edgelist_token(lab, p, sep)
+
+
 def write_graph(
     graph: Any, path: str | os.PathLike, *, fmt: str | None = None, color_attr: str = "color"
 ) -> None:
@@ -1210,16 +1238,7 @@ def write_graph(
     net = as_network(graph, color_attr=color_attr)
     p = Path(path)
     kind = output_format(p, fmt)
-    if kind != "json":
-        # these formats store labels as text: two labels printing alike would merge
-        seen: dict[str, Any] = {}
-        for lab in net.labels:
-            other = seen.setdefault(str(lab), lab)
-            if other is not lab and other != lab:
-                raise GraphInputError(
-                    f"{p}: node labels {other!r} and {lab!r} are both written as {str(lab)!r} "
-                    f"in {kind}; use node-link JSON (.json) or distinct labels"
-                )
+    check_labels_writable(net.labels, p, fmt=fmt)
     g = net.to_networkx(color_attr=color_attr)
     if kind == "graphml":
         types = {type(c) for c in net.color_labels}

@@ -494,3 +494,51 @@ def test_seed_help_says_a_fresh_seed_is_drawn_and_printed(cmd, capsys):
         main([cmd, "--help"])
     help_text = " ".join(capsys.readouterr().out.split())
     assert "without --seed a fresh seed is drawn and printed" in help_text
+
+
+@pytest.mark.parametrize("cmd", ["design", "augment", "grow"])
+def test_input_labels_the_out_format_cannot_hold_are_refused_before_the_search(
+    tmp_path, capsys, monkeypatch, cmd
+):
+    """The result keeps the input's labels: a label an edge list cannot hold ("a b") ends
+    the run in one line (exit 2) before the search, which used to run in full and then
+    fail at the write."""
+    import rescon.design as design
+
+    def no_search(*args, **kwargs):
+        raise AssertionError("the search ran")
+
+    for name in ("design_coloring", "min_edge_augmentation", "grow_classic_rs"):
+        monkeypatch.setattr(design, name, no_search)
+    src = tmp_path / "spaced.graphml"
+    nx.write_graphml(nx.relabel_nodes(nx.cycle_graph(5), {0: "a b"}), src)
+    out = tmp_path / "out.txt"
+    argv = {
+        "design": ["design", str(src), "--colors", "1", "--target", "r=1"],
+        "augment": ["augment", str(src), "--target", "r=2"],
+        "grow": ["grow", "--classic", "--target", "r=2", "--nodes", "9", "--start", str(src)],
+    }[cmd]
+    assert main([*argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--out" in err and "'a b' cannot be written to an edge list" in err
+    assert "\n" not in err and not out.exists()
+
+
+def test_design_labels_printing_alike_are_refused_before_the_search(tmp_path, capsys, monkeypatch):
+    """JSON keeps 1 and "1" apart; GraphML would write both as "1": refused up front."""
+    import rescon.design as design
+
+    def no_search(*args, **kwargs):
+        raise AssertionError("the search ran")
+
+    monkeypatch.setattr(design, "design_coloring", no_search)
+    src = tmp_path / "mixed.json"
+    g = nx.Graph([(1, "1"), ("1", 2), (2, 1)])
+    src.write_text(json.dumps(nx.node_link_data(g, edges="edges")))
+    out = tmp_path / "out.graphml"
+    argv = ["design", str(src), "--colors", "2", "--target", "F_total=0", "--out", str(out)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "both written as '1'" in err and not out.exists()
+    monkeypatch.undo()
+    assert main([*argv[:-1], str(tmp_path / "out.json")]) == 0

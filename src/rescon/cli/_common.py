@@ -11,6 +11,7 @@ import json
 import math
 import os
 import sys
+from collections.abc import Iterable
 from typing import Any
 
 GRAPH_FILE_HELP = "graph file: GraphML, GML, node-link JSON or edge list"
@@ -131,20 +132,25 @@ def check_distinct_paths(inputs: dict[str, Any], outputs: dict[str, Any]) -> Non
         seen.append((flag, str(p)))
 
 
-def check_graph_out(path: str | None, *, colored: bool) -> None:
+def check_graph_out(path: str | None, *, colored: bool, labels: Iterable[Any] = ()) -> None:
     """Fail before any work when ``--out`` cannot take the result: a directory, a missing
-    parent directory, or an edge list for a colored result (edge lists hold no colors, and
-    for ``design`` the coloring *is* the result)."""
+    parent directory, an edge list for a colored result (edge lists hold no colors, and
+    for ``design`` the coloring *is* the result), or input node ``labels`` (which the
+    result keeps) that the format cannot write back as themselves."""
     if not path:
         return
     from rescon.errors import GraphInputError
-    from rescon.io import check_output_path, output_format
+    from rescon.io import check_labels_writable, check_output_path, output_format
 
     check_output_path(path, "--out")
     if colored and output_format(path) == "edgelist":
         raise GraphInputError(
             f"--out {path!r}: an edge list cannot hold the node colors; use .graphml, .gml or .json"
         )
+    try:
+        check_labels_writable(labels, path)
+    except GraphInputError as exc:
+        raise GraphInputError(f"--out {exc}") from None
 
 
 def _strict(obj: Any) -> Any:

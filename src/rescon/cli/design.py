@@ -162,6 +162,7 @@ def run(args) -> int:
     check_graph_out(args.out, colored=args.k > 1)
     # the file's own colors play no part (partial ones included): --fixed keeps colors
     net = load_graph(args, colors=False)
+    check_graph_out(args.out, colored=args.k > 1, labels=net.labels)
     fixed = None
     if args.fixed:
         source = f"--fixed file {args.fixed!r}"

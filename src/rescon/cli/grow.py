@@ -117,9 +117,10 @@ def run(args) -> int:
     if not args.start and (args.fmt or args.directed):
         raise GraphInputError("--format and --directed describe the --start file; give --start")
     start = load_graph(args, args.start) if args.start else None
-    if start is not None and start.n_colors > 1:
-        # a classic growth keeps the start's colors, which an edge list would drop
-        check_graph_out(args.out, colored=True)
+    if start is not None:
+        # a classic growth keeps the start's colors, which an edge list would drop; the
+        # start's labels are kept too
+        check_graph_out(args.out, colored=start.n_colors > 1, labels=start.labels)
     if n_colors is None and start is not None and not args.classic and tgt.kind != "mono":
         # a start of more colors than the default 3 keeps them all (it was refused as
         # "more than n_colors=3", naming a --colors the user never gave)
