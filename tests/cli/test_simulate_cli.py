@@ -472,7 +472,8 @@ def test_save_to_a_name_of_another_format_is_refused_before_the_run(
 
 @pytest.mark.parametrize("name", ["traj.csv", "traj.tsv", "traj.txt", "traj"])
 def test_save_to_a_csv_like_name_still_writes(capsys, graph_file, tmp_path, name):
-    """CSV-like names (and none at all) are still written, one row per step."""
+    """CSV-like names (and none at all) are still written, one row per step; a .tsv name
+    gets tab-separated fields, which pandas.read_table reads back."""
     target = tmp_path / name
     code, _, _ = run_cli(
         capsys,
@@ -489,8 +490,16 @@ def test_save_to_a_csv_like_name_still_writes(capsys, graph_file, tmp_path, name
         target,
     )
     assert code == 0
-    assert target.read_text().splitlines()[0].startswith("step,")
+    sep = "\t" if name.endswith(".tsv") else ","
+    assert target.read_text().splitlines()[0] == sep.join(
+        ["step", "n0", "n1", "n2", "n3", "n4", "n5"]
+    )
     assert len(target.read_text().splitlines()) == 5
+    import pandas as pd
+
+    frame = pd.read_csv(target, sep=sep)
+    assert list(frame.columns) == ["step", "n0", "n1", "n2", "n3", "n4", "n5"]
+    assert frame["step"].tolist() == [0, 1, 2, 3] and frame["n3"].dtype == float
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs Linux's /dev/full")

@@ -156,6 +156,10 @@ BAD_INPUTS = {
         "keep_trajectories=True",
     ),
     "plot-no-trajectories": (lambda: _no_trajectories().plot(), "keep_trajectories=True"),
+    "to-csv-bad-sep": (
+        lambda: simulate(K5, F=1, steps=2).to_csv("unused.csv", sep="|"),
+        "sep must be ',', ';' or a tab, got '|'",
+    ),
 }
 
 

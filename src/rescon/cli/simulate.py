@@ -56,7 +56,8 @@ exit codes: 0 the run finished (whatever its verdict), 2 bad input, 3 the search
 --adversaries worst-case undecided within --time-limit, 130 aborted (Ctrl-C).
 
 --save writes one CSV row per step (step 0 = initial) and one column per
-node (adversaries: the value sent; empty for Byzantine ones); a --save name whose
+node (adversaries: the value sent; empty for Byzantine ones), tab-separated when the name
+ends in .tsv; a --save name whose
 extension says another format (.json, .graphml, .gml, .png, .pdf, .svg, .yaml, .yml) is
 refused before the run."""
 
@@ -147,7 +148,9 @@ def register(subparsers) -> None:
         help="stop once the spread is <= tol (trajectories are truncated)",
     )
     p.add_argument(
-        "--save", metavar="CSV", help="write the trajectories as CSV (.csv, .tsv, .txt, ...)"
+        "--save",
+        metavar="CSV",
+        help="write the trajectories as CSV (.csv, .txt, ...; tab-separated for .tsv)",
     )
     p.add_argument("--plot", metavar="PNG", help="save a plot of the trajectories")
     p.add_argument("--json", action="store_true", help="print one JSON object")

@@ -191,20 +191,31 @@ class SimulationResult:
         df.index = pd.Index(steps, name="step")
         return df
 
-    def to_csv(self, path) -> None:
+    def to_csv(self, path, *, sep: str | None = None) -> None:
         """Write the trajectories as CSV, atomically: a header ``step,<label>,...``, then one
         row per step (step 0 = the initial values); an empty field is NaN (a Byzantine
-        adversary's column). Scalar states only."""
+        adversary's column). Scalar states only.
+
+        ``sep`` defaults to a tab for a ``.tsv`` path (what its name promises to a reader
+        such as ``pandas.read_table``) and to a comma otherwise.
+        """
+        from pathlib import Path
+
         from rescon.io import atomic_write
+
+        if sep is None:
+            sep = "\t" if Path(path).suffix.lower() == ".tsv" else ","
+        if sep not in (",", ";", "\t"):
+            raise GraphInputError(f"sep must be ',', ';' or a tab, got {sep!r}")
 
         traj = self._trajectories()
         if traj.ndim != 2:
             raise GraphInputError("CSV export handles scalar states only; use to_pandas()")
         check_csv_labels(self.labels)
-        lines = [",".join(["step", *(_csv_field(str(lab)) for lab in self.labels)])]
+        lines = [sep.join(["step", *(_csv_field(str(lab), sep) for lab in self.labels)])]
         for t in range(traj.shape[0]):
             row = [str(t)] + ["" if np.isnan(v) else repr(float(v)) for v in traj[t]]
-            lines.append(",".join(row))
+            lines.append(sep.join(row))
         atomic_write(path, ("\n".join(lines) + "\n").encode("utf-8"))
 
     def plot(self, ax=None, **kwargs):
@@ -223,7 +234,7 @@ class SimulationResult:
         )
 
 
-def _csv_field(text: str) -> str:
-    if any(ch in text for ch in ',"\n\r'):
+def _csv_field(text: str, sep: str = ",") -> str:
+    if any(ch in text for ch in (sep, '"', "\n", "\r")):
         return '"' + text.replace('"', '""') + '"'
     return text
