@@ -302,3 +302,59 @@ def test_reference_rule_does_not_overflow_on_huge_finite_states():
 
     got = reference_update("wmsr", 1.7e308, [-1.7e308, 1e308], [0, 0], 0)
     assert got == pytest.approx(1e308 / 3, rel=1e-15)
+
+
+def test_kernels_run_as_plain_python_read_inside_their_arrays():
+    """Compiled numba code does not check bounds, so a read past an array goes unseen as
+    long as the value read is masked out (the F <= 2 RCP-C path read one color past the
+    end for an isolated last node). With NUMBA_DISABLE_JIT=1 the kernels run as Python,
+    where such a read is an IndexError: every path runs there on graphs with isolated
+    nodes and must give the compiled results."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    cases = [
+        (algorithm, F, byz, edges)
+        for algorithm in ("wmsr", "rcpc")
+        for F in (0, 1, 2, 3)
+        for byz in (False, True)
+        for edges in ([(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)], [])
+    ]
+    code = """
+import json, sys
+import networkx as nx
+from rescon.consensus import simulate
+out = []
+for algorithm, F, byz, edges in json.loads(sys.argv[1]):
+    g = nx.Graph(edges)
+    g.add_nodes_from(range(6))  # isolated nodes 4 and 5, the last in CSR order
+    nx.set_node_attributes(g, {v: v % 2 for v in g}, "color")
+    res = simulate(g, algorithm=algorithm, F=F, steps=3, init=[0, 1, 2, 3, 4, 5],
+                   adversaries=[0] if F else [], attack="extremes" if byz else "constant:value=9",
+                   byzantine=byz)
+    out.append(res.trajectories.tolist())
+print(json.dumps(out))
+"""
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    proc = subprocess.run(
+        [sys.executable, "-c", code, json.dumps(cases)], capture_output=True, text=True, env=env
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    plain = json.loads(proc.stdout)
+    for (algorithm, F, byz, edges), got in zip(cases, plain, strict=True):
+        g = nx.Graph(edges)
+        g.add_nodes_from(range(6))
+        nx.set_node_attributes(g, {v: v % 2 for v in g}, "color")
+        res = simulate(
+            g,
+            algorithm=algorithm,
+            F=F,
+            steps=3,
+            init=[0, 1, 2, 3, 4, 5],
+            adversaries=[0] if F else [],
+            attack="extremes" if byz else "constant:value=9",
+            byzantine=byz,
+        )
+        assert np.array_equal(np.array(got), res.trajectories, equal_nan=True), (algorithm, F, byz)

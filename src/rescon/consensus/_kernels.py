@@ -147,7 +147,9 @@ def _round_small_f(
             ht1 = two & (t1 > xi)
             hb0 = (F >= 1) & (b0 < xi)
             hb1 = two & (b1 < xi)
-            if rcpc:
+            # no in-neighbours: the positions point past the row (for the last node,
+            # past ecolors itself), and there is nothing to drop
+            if rcpc and deg > np.uint64(0):
                 ht1 = ht1 & (ecolors[lo + pt1] == ecolors[lo + pt0])
                 hb1 = hb1 & (ecolors[lo + pb1] == ecolors[lo + pb0])
             mask[pt0] |= ht0
