@@ -50,6 +50,20 @@ def test_labels_kept_in_node_order():
         net.index_of("q")
 
 
+def test_a_bool_names_only_a_bool_label():
+    """True == 1 and hashes alike, so a dict lookup took True for node 1 (and a boolean
+    mask for nodes 0 and 1); a bool now names only a bool label, and ints never a bool."""
+    net = as_network(nx.path_graph(3))
+    assert net.index_of(1) == 1 and net.index_of(np.int64(2)) == 2
+    for flag in (True, np.True_, False):
+        with pytest.raises(GraphInputError, match="a bool names no node 0 or 1"):
+            net.index_of(flag)
+    flags = as_network(nx.Graph([(True, "x"), (False, "x")]))
+    assert flags.index_of(True) == 0 and flags.index_of(np.False_) == 2
+    with pytest.raises(GraphInputError, match="unknown node 1"):
+        flags.index_of(1)
+
+
 def test_multigraph_self_loops_and_duplicates_noted():
     """MultiGraph parallel edges and self-loops are dropped and reported in notes."""
     g = nx.MultiGraph()

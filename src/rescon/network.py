@@ -108,11 +108,18 @@ class Network:
     def index_of(self, label: Hashable) -> int:
         """Internal index of a node label; :class:`GraphInputError` if unknown."""
         try:
-            return self._index[label]
+            i = self._index[label]
+            # True == 1 and hashes alike: without this, True named node 1 (and a boolean
+            # mask passed as labels named nodes 0 and 1)
+            if isinstance(label, bool | np.bool_) == isinstance(self.labels[i], bool | np.bool_):
+                return i
+            raise KeyError(label)
         except (KeyError, TypeError):
             # labels read from files are text: 1 for '1' is the usual slip
             alike = [lab for lab in self.labels if str(lab) == str(label)]
             hint = f" (the graph has {alike[0]!r})" if len(alike) == 1 else ""
+            if isinstance(label, bool | np.bool_) and not hint:
+                hint = " (a bool names no node 0 or 1)"
             raise GraphInputError(f"unknown node {label!r}{hint}") from None
 
     def indices_of(self, labels: Iterable[Hashable]) -> np.ndarray:

@@ -156,6 +156,14 @@ BAD_INPUTS = {
         "keep_trajectories=True",
     ),
     "plot-no-trajectories": (lambda: _no_trajectories().plot(), "keep_trajectories=True"),
+    "adversary-bool": (
+        lambda: simulate(nx.complete_graph(6), F=2, adversaries=[True], steps=2),
+        "adversaries: unknown node True (a bool names no node 0 or 1)",
+    ),
+    "adversary-bool-mask": (
+        lambda: simulate(nx.complete_graph(6), F=2, adversaries=np.arange(6) == 2, steps=2),
+        "adversaries: a boolean mask is not a list of nodes",
+    ),
     "to-csv-bad-sep": (
         lambda: simulate(K5, F=1, steps=2).to_csv("unused.csv", sep="|"),
         "sep must be ',', ';' or a tab, got '|'",

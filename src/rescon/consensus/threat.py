@@ -58,6 +58,11 @@ def adversary_indices(net: Network, adversaries: Iterable[Hashable] | None) -> n
         return np.zeros(0, dtype=np.int64)
     if isinstance(adversaries, str | bytes) or not isinstance(adversaries, Iterable):
         adversaries = [adversaries]
+    if isinstance(adversaries, np.ndarray) and adversaries.dtype == bool:
+        raise GraphInputError(
+            "adversaries: a boolean mask is not a list of nodes; pass the labels "
+            "(for nodes in order: [labels[i] for i in np.flatnonzero(mask)])"
+        )
     idx = []
     for lab in adversaries:
         try:
