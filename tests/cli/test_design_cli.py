@@ -542,3 +542,19 @@ def test_design_labels_printing_alike_are_refused_before_the_search(tmp_path, ca
     assert "both written as '1'" in err and not out.exists()
     monkeypatch.undo()
     assert main([*argv[:-1], str(tmp_path / "out.json")]) == 0
+
+
+def test_design_errors_name_the_flags_not_the_python_parameters(tmp_path, capsys):
+    """design_coloring's errors name `fixed`, `cost`, k=...: the CLI says --fixed, --cost
+    and --colors, and color=value pairs for the dict form."""
+    graph = tmp_path / "p4.txt"
+    graph.write_text("a b\nb c\nc d\n")
+    fixed = tmp_path / "fixed.csv"
+    fixed.write_text("node,color\na,red\nb,x\nc,y\n")
+    base = ["design", str(graph), "--target", "r=1", "--fixed", str(fixed)]
+    assert main([*base, "--colors", "3", "--cost", "0,1,2"]) == 2
+    err = capsys.readouterr().err
+    assert "--fixed gives node 'a' color 'red', but a list --cost names the colors 0..2" in err
+    assert "give --cost as color=value pairs" in err and "`" not in err
+    assert main([*base, "--colors", "2"]) == 2
+    assert "--fixed uses 3 colors, more than --colors 2" in capsys.readouterr().err

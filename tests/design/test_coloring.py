@@ -209,6 +209,34 @@ def test_more_costed_colors_than_nodes():
     assert res.feasible and 0 not in set(res.coloring.values())
 
 
+def test_list_costs_and_capacities_name_colors_by_position_with_fixed_colors_too():
+    """Entry i of a list is color i, also when ``fixed`` gives colors: the palette used to
+    begin with the fixed colors, so fixing a node to color 1 made entry 0 (cost 0) apply
+    to color 1, and capacity [3, 1] let color 1 take three nodes and a new color 2
+    appear. Fixed colors outside 0..k-1 cannot be named by a list and are refused."""
+    p4 = nx.path_graph(4)
+    res = design_coloring(p4, 2, "r=1", fixed={0: 1}, cost=[0, 10], seed=1)
+    assert res.proven_optimal and res.figures["cost"] == 10.0
+    assert res.coloring == {0: 1, 1: 0, 2: 0, 3: 0}
+    res = design_coloring(p4, 2, "r=1", fixed={0: 1}, capacity=[3, 1], seed=1)
+    assert set(res.coloring.values()) <= {0, 1} and list(res.coloring.values()).count(1) <= 1
+    # colors read from files are text: the palette is then "0".."k-1"
+    res = design_coloring(p4, 2, "r=1", fixed={0: "1"}, cost=[0, 10], seed=1)
+    assert res.coloring == {0: "1", 1: "0", 2: "0", 3: "0"}
+    with pytest.raises(GraphInputError, match=r"a list `cost` names the colors 0\.\.1 by position"):
+        design_coloring(p4, 2, "r=1", fixed={0: "red"}, cost=[0, 10])
+    # a dict names them itself
+    res = design_coloring(p4, 2, "r=1", fixed={0: "red"}, cost={"red": 10, "blue": 0}, seed=1)
+    assert res.coloring == {0: "red", 1: "blue", 2: "blue", 3: "blue"}
+
+
+def test_mono_on_fewer_than_five_nodes_says_why():
+    """k is capped at n: the reason names the node count, not a k the user never gave."""
+    res = design_coloring(nx.complete_graph(4), 6, "mono")
+    assert res.feasible is False
+    assert "the graph has only 4 nodes, so a coloring has at most 4 colors" in res.reason
+
+
 def test_costs_too_far_apart_are_rounded_and_not_claimed_optimal():
     """Costs spanning 300 orders of magnitude cannot be CP-SAT integers exactly: the answer
     is still a valid coloring, but its cost is not claimed minimal, and a note says why."""

@@ -191,3 +191,15 @@ def test_growth_with_a_huge_number_of_colors_is_cheap():
     assert c.verify() is True
     colors = [c.network.to_networkx().nodes[v]["color"] for v in c.network.labels]
     assert len({str(x) for x in colors}) == len(set(colors))  # no two print alike
+
+
+def test_a_rule_the_start_graph_cannot_take_says_what_it_needs():
+    """Rule iii needs three colors: a two-color start is refused with that reason, not
+    only its class sizes."""
+    g = nx.complete_graph(4)
+    nx.set_node_attributes(g, {0: "a", 1: "a", 2: "b", 3: "b"}, "color")
+    with pytest.raises(GraphInputError) as info:
+        grow_rs_colored(2, 2, 8, rule="iii", seed=0, start=g)
+    msg = str(info.value)
+    assert "cannot be applied to the start graph" in msg and "[2, 2] nodes" in msg
+    assert "rule iii: nodes of three colors" in msg

@@ -132,6 +132,18 @@ def check_distinct_paths(inputs: dict[str, Any], outputs: dict[str, Any]) -> Non
         seen.append((flag, str(p)))
 
 
+def say_flags(exc: Exception, names: Iterable[tuple[str, str]]) -> Exception:
+    """``exc`` (a GraphInputError from the API) with the Python parameter spellings in
+    ``names`` (pairs ``(param, flag)``) replaced by the command's own flags, so that a
+    CLI user is never told about a parameter they cannot pass."""
+    from rescon.errors import GraphInputError
+
+    msg = str(exc)
+    for param, flag in names:
+        msg = msg.replace(param, flag)
+    return GraphInputError(msg)
+
+
 def check_graph_out(path: str | None, *, colored: bool, labels: Iterable[Any] = ()) -> None:
     """Fail before any work when ``--out`` cannot take the result: a directory, a missing
     parent directory, an edge list for a colored result (edge lists hold no colors, and

@@ -19,6 +19,7 @@ from rescon.cli._common import (
     load_graph,
     print_json,
     resolve_seed,
+    say_flags,
     seed_line,
     write_result_graph,
 )
@@ -114,7 +115,8 @@ def register(subparsers) -> None:
     p.add_argument(
         "--capacity",
         metavar="LIST",
-        help="max nodes per color: 4,4,4 or a=4,b=4,c=4 (names the colors)",
+        help="max nodes per color: 4,4,4 (colors 0, 1, 2 in order; --fixed must use them) "
+        "or a=4,b=4,c=4 (names the colors)",
     )
     p.add_argument(
         "--cost",
@@ -173,17 +175,28 @@ def run(args) -> int:
             raise GraphInputError(f"--fixed: {exc}") from None
         fixed = {match.find(v, source): c for v, c in raw.items()}
     seed, drawn = resolve_seed(args.seed)
-    res = design_coloring(
-        net,
-        args.k,
-        args.target,
-        fixed=fixed,
-        capacity=_per_color(args.capacity, "capacity"),
-        cost=_per_color(args.cost, "cost"),
-        method=args.method,
-        time_limit=args.time_limit,
-        seed=seed,
-    )
+    try:
+        res = design_coloring(
+            net,
+            args.k,
+            args.target,
+            fixed=fixed,
+            capacity=_per_color(args.capacity, "capacity"),
+            cost=_per_color(args.cost, "cost"),
+            method=args.method,
+            time_limit=args.time_limit,
+            seed=seed,
+        )
+    except GraphInputError as exc:
+        # the API names its parameters: say the flags instead
+        names = (
+            ("`fixed`", "--fixed"),
+            ("`capacity`", "--capacity"),
+            ("`cost`", "--cost"),
+            ("a dict color -> value", "color=value pairs"),
+            (" k=", " --colors "),
+        )
+        raise say_flags(exc, names) from None
     out = write_result_graph(res, args)
     notes = list(dict.fromkeys([*net.notes, *res.notes]))
     if args.json:

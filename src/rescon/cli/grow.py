@@ -16,6 +16,7 @@ from rescon.cli._common import (
     load_graph,
     print_json,
     resolve_seed,
+    say_flags,
     seed_line,
 )
 
@@ -149,14 +150,8 @@ def run(args) -> int:
             )
     except GraphInputError as exc:
         # the constructions name their Python parameters: say the flags instead
-        msg = str(exc)
-        for param, flag in (
-            ("`n_nodes`", "--nodes"),
-            ("n_nodes=", "--nodes "),
-            ("n_colors=", "--colors "),
-        ):
-            msg = msg.replace(param, flag)
-        raise GraphInputError(msg) from None
+        names = (("`n_nodes`", "--nodes"), ("n_nodes=", "--nodes "), ("n_colors=", "--colors "))
+        raise say_flags(exc, names) from None
     write_graph(con.network, args.out)
     notes = list(dict.fromkeys([*(start.notes if start is not None else ()), *con.notes]))
     if args.json:

@@ -263,6 +263,20 @@ def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
     for v, c in fixed.items():
         if not _hashable(c):
             raise GraphInputError(f"`fixed` gives node {v!r} the color {c!r}, not hashable")
+    listed = "capacity" if caps else "cost" if costs else None
+    if palette is None and listed is not None:
+        # a list gives entry i to color i: the palette is 0..k-1 (as text when the fixed
+        # colors are text, as read from files). Ordering it by the fixed colors put the
+        # first entry on the first fixed color, whatever its name
+        as_text = bool(fixed) and all(isinstance(c, str) for c in fixed.values())
+        palette = [str(i) if as_text else i for i in range(k)]
+        names = {str(c) for c in palette}
+        for v, c in fixed.items():
+            if c not in palette and str(c) not in names:
+                raise GraphInputError(
+                    f"`fixed` gives node {v!r} color {c!r}, but a list `{listed}` names the "
+                    f"colors 0..{k - 1} by position; give `{listed}` as a dict color -> value"
+                )
     if palette is None:
         palette = list(dict.fromkeys(fixed.values()))
         if len(palette) > k:
@@ -693,11 +707,14 @@ def _cheap_infeasible(
     # one node has no pair at all, so it meets every target; from two nodes on Theorem 4
     # holds (no coloring with fewer than five colors is mono-chromatic robust)
     if notion is Notion.MONO and net.n >= 2 and (prob.k < 5 or net.n < 5):
-        return (
-            "Theorem 4: mono-chromatic robustness needs at least five colors "
-            f"(k={prob.k}, n={net.n})",
-            None,
+        # five colors take five nodes: with fewer nodes, say so (k is capped at n, so
+        # "k=4" would answer a user who asked for six colors)
+        short = (
+            f"the graph has only {net.n} nodes, so a coloring has at most {net.n} colors"
+            if net.n < 5
+            else f"k={prob.k}"
         )
+        return (f"Theorem 4: mono-chromatic robustness needs at least five colors ({short})", None)
     # a node of in-degree below min(r, need) is never valid; two such singletons violate
     need = _need(notion)
     lim = need if notion is Notion.MONO else min(r, need)
@@ -814,10 +831,13 @@ def design_coloring(
     fixed : mapping, optional
         ``node -> color`` for nodes whose color is given.
     capacity : list of k ints or dict color -> int, optional
-        Maximum number of nodes per color. A dict also names the colors.
+        Maximum number of nodes per color. A dict also names the colors; entry i of a
+        list is the color i (the colors are then 0..k-1, or "0".."k-1" when the
+        ``fixed`` colors are strings, and ``fixed`` must use them).
     cost : list of k numbers or dict color -> number, optional
-        Cost per node of each color; the cheapest coloring reaching the target is returned
-        (for ``max:F_total``: the cheapest at the maximal F).
+        Cost per node of each color (a list as for ``capacity``); the cheapest coloring
+        reaching the target is returned (for ``max:F_total``: the cheapest at the maximal
+        F).
     method : {"auto", "exact", "heuristic"}
         ``"auto"``: exact CEGAR CP-SAT up to :data:`EXACT_DESIGN_MAX_NODES` nodes, local
         search beyond.

@@ -234,6 +234,17 @@ def _applicable(rule: str, classes: dict, r: int, s: int, kind: str) -> bool:
     return sum(sizes) >= r + s - 1  # classic
 
 
+def _rule_needs(rule: str, r: int, s: int, kind: str) -> str:
+    """What :func:`_applicable` asks of the graph, in words."""
+    if kind == "rs" and rule == "i":
+        return f"a color class of at least {r + s - 1} nodes"
+    if kind == "rs" and rule == "ii":
+        return f"two colors, one of at least {max(r, s)} nodes"
+    if rule == "iii":
+        return "nodes of three colors"
+    return f"at least {r if kind == 'r' else r + s - 1} nodes"
+
+
 def _choose_neighbours(rng, rule: str, classes: dict, r: int, s: int, kind: str) -> list:
     colors = list(classes)
     if kind == "classic" or (kind == "r" and rule == "i"):
@@ -313,9 +324,11 @@ def _grow(
         classes = _by_color(g)
         ok = [x for x in cands if _applicable(x, classes, r, s, kind)]
         if not ok:
+            what = "start" if start is not None and not steps else "current"
+            wants = " or ".join(f"{x}: {_rule_needs(x, r, s, kind)}" for x in cands)
             raise GraphInputError(
-                f"rule {rule!r} cannot be applied to the current graph "
-                f"(color classes {sorted(len(v) for v in classes.values())})"
+                f"rule {rule!r} cannot be applied to the {what} graph, whose color classes "
+                f"have {sorted(len(v) for v in classes.values())} nodes (rule {wants})"
             )
         chosen_rule = ok[int(rng.integers(len(ok)))]
         nbrs = _choose_neighbours(rng, chosen_rule, classes, r, s, kind)
