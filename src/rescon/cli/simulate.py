@@ -55,11 +55,10 @@ one-color threat model.
 exit codes: 0 the run finished (whatever its verdict), 2 bad input, 3 the search behind
 --adversaries worst-case undecided within --time-limit, 130 aborted (Ctrl-C).
 
---save writes one CSV row per step (step 0 = initial) and one column per
-node (adversaries: the value sent; empty for Byzantine ones), tab-separated when the name
-ends in .tsv; a --save name whose
-extension says another format (.json, .graphml, .gml, .png, .pdf, .svg, .yaml, .yml) is
-refused before the run."""
+--save writes one CSV row per step (step 0 = initial) and one column per node
+(adversaries: the value sent; empty for Byzantine ones), tab-separated when the name ends
+in .tsv; a --save name whose extension says another format (.json, .graphml, .gml, .png,
+.pdf, .svg, .yaml, .yml) is refused before the run."""
 
 #: the note of a W-MSR worst case whose classic pair needs adversaries of several colors
 OUTSIDE_THREAT_MODEL_NOTE = (
