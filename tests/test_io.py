@@ -1317,7 +1317,34 @@ def test_graphml_nested_graph_is_refused_unless_a_yed_group(tmp_path, folder):
         read_graph(p)
     p.write_text(nested(' yfiles.foldertype="group"'))
     net = read_graph(p)
-    assert set(net.labels) == {"a", "g", "g::x", "g::y"} and net.n_edges == 2
+    assert set(net.labels) == {"a", "g::x", "g::y"} and net.n_edges == 2
+
+
+def test_a_yed_group_is_a_container_not_a_node(tmp_path):
+    """networkx reads a yEd group as a node besides its members: an isolated extra node
+    that made a grouped triangle "not even 1-robust". A group without edges of its own is
+    dropped, with a note; one with edges is a node the file means, kept, with a note."""
+    from rescon import robustness_report
+
+    def grouped(extra: str = "") -> str:
+        return (
+            f'<graphml {GRAPHML_NS}><graph edgedefault="undirected">'
+            '<node id="g" yfiles.foldertype="group"><graph id="g:" edgedefault="undirected">'
+            '<node id="g::n0"/><node id="g::n1"/></graph></node><node id="n2"/>'
+            '<edge source="g::n0" target="g::n1"/><edge source="g::n1" target="n2"/>'
+            f'<edge source="n2" target="g::n0"/>{extra}</graph></graphml>'
+        )
+
+    p = tmp_path / "grouped.graphml"
+    p.write_text(grouped())
+    net = read_graph(p)
+    assert sorted(net.labels) == ["g::n0", "g::n1", "n2"]
+    assert any("yEd group node(s) without edges" in note and "'g'" in note for note in net.notes)
+    assert robustness_report(net).to_dict()["classic"]["r"] == 2
+    p.write_text(grouped('<edge source="g" target="n2"/>'))
+    net = read_graph(p)
+    assert "g" in net.labels and net.n_edges == 4
+    assert any("with edges of their own kept as nodes" in note for note in net.notes)
 
 
 def test_legitimate_files_the_new_checks_must_not_refuse(tmp_path):

@@ -11,7 +11,9 @@ format       extensions                      notes
                                              are strings; typed ``<data>`` (int, double...)
                                              keeps its type, so a ``color`` key of type
                                              ``long`` gives int colors. A nested graph is
-                                             refused unless its node is a yEd group.
+                                             refused unless its node is a yEd group; a
+                                             group without edges of its own is a
+                                             container, not a node (dropped, with a note).
 ``gml``      ``.gml``                        node labels are the ``label`` attributes when
                                              every node has one (GML writes them as
                                              strings) and no two repeat, else the integer
@@ -323,7 +325,29 @@ def _read_graphml(data: bytes, path: Path):
         )
     if len(graphs) > 1:
         notes.append("read the first of several graphs in the file")
-    return graphs[0], notes
+    g = graphs[0]
+    groups = [
+        nd.get("id")
+        for nd in ([] if first is None else first.iter(f"{{{ns}}}node"))
+        if nd.find(f"{{{ns}}}graph") is not None
+    ]
+    # a yEd group is a box drawn around its nodes, which networkx reads as a node too: as
+    # an isolated extra node it broke every robustness figure (a triangle in a group read
+    # as not even 1-robust). A group with edges of its own is a node the file means
+    bare = [v for v in groups if v in g and g.degree(v) == 0]
+    g.remove_nodes_from(bare)
+    if bare:
+        notes.append(
+            f"{len(bare)} yEd group node(s) without edges of their own are containers, not "
+            f"nodes: dropped (e.g. {bare[0]!r}); their member nodes are kept"
+        )
+    linked = [v for v in groups if v in g]
+    if linked:
+        notes.append(
+            f"{len(linked)} yEd group node(s) with edges of their own kept as nodes "
+            f"(e.g. {linked[0]!r})"
+        )
+    return g, notes
 
 
 def _refuse_conflicts(decls: list[tuple[Any, dict]], path: Path) -> None:
