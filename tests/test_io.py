@@ -910,6 +910,26 @@ def test_graphml_mixed_and_tuple_colors_become_strings(tmp_path):
         write_graph(g, tmp_path / "h.graphml")
 
 
+@pytest.mark.parametrize("header", ["u,v", "from,to", "src,dst", "node1,node2", "to,from"])
+def test_csv_edgelist_header_words_that_are_nodes_make_a_first_edge(tmp_path, header):
+    """A first row of header words ("u,v") was always dropped, so "u,v / v,w / w,x" lost
+    node u and its edge without a word. When a cell of that row is a node further down,
+    the row is a first edge (with a note); otherwise it is a header, with a note (only
+    rescon's own source,target header goes without one)."""
+    a, b = header.split(",")
+    p = tmp_path / "g.csv"
+    p.write_text(f"{header}\n{b},w\nw,x\n")
+    net = read_graph(p)
+    assert set(net.labels) == {a, b, "w", "x"} and net.n_edges == 3
+    assert any("could be a header" in x and "read as an edge" in x for x in net.notes)
+    p.write_text(f"{header}\n1,2\n2,3\n")
+    net = read_graph(p)
+    assert set(net.labels) == {"1", "2", "3"} and net.n_edges == 2
+    assert net.notes and ("read as a header row" in net.notes[0] or "reverse" in net.notes[0])
+    p.write_text("source,target\n1,2\n")
+    assert read_graph(p).notes == ()
+
+
 def test_csv_edgelist_first_edge_named_like_a_header_survives(tmp_path):
     """write_graph puts its own header in .csv edge lists, so an edge source -> target
     is not mistaken for one on reading."""

@@ -29,7 +29,9 @@ format       extensions                      notes
                                              an empty CSV cell (``,c``) is an error.
                                              ``u v`` means ``u -> v`` when directed.
                                              A ``.csv`` header ``source,target`` is
-                                             skipped; ``target,source`` (also
+                                             skipped (``u,v``, ``from,to``... too,
+                                             unless a cell is a node further down);
+                                             ``target,source`` (also
                                              ``to,from``, ``dst,src``) reads each row
                                              as the edge second -> first.
 ============ =============================== ==============================================
@@ -628,7 +630,29 @@ def _read_edgelist(
                 rows.append((lineno, next(csv.reader([body]))))
         if rows:
             first = tuple(c.strip().lower() for c in rows[0][1][:2])
+            # "source,target" is always the header (write_graph puts it above a first edge
+            # that may be named so); another header word that is also a node further down
+            # ("u,v" over "v,w") makes the row a first edge: dropping it lost the node u
+            # without a word
+            if first != ("source", "target") and (
+                first in _EDGE_HEADERS or first in _REVERSED_EDGE_HEADERS
+            ):
+                cells = {c.strip() for c in rows[0][1][:2]}
+                later = {c.strip() for _, row in rows[1:] for c in row[:2]}
+                if cells & later:
+                    ln0 = rows[0][0]
+                    notes.append(
+                        f"line {ln0}: '{','.join(rows[0][1][:2])}' could be a header, but "
+                        f"{sorted(cells & later)[0]!r} is a node of the list: read as an edge"
+                    )
+                    first = ("",)
             if first in _EDGE_HEADERS:
+                if first != ("source", "target"):
+                    # rescon writes source,target; any other header word is worth a line
+                    notes.append(
+                        f"line {rows[0][0]}: '{','.join(rows[0][1][:2])}' read as a header "
+                        "row, not an edge"
+                    )
                 rows = rows[1:]
             elif first in _REVERSED_EDGE_HEADERS:
                 # a "target,source" header names the columns the other way round: read
