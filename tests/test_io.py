@@ -910,6 +910,28 @@ def test_graphml_mixed_and_tuple_colors_become_strings(tmp_path):
         write_graph(g, tmp_path / "h.graphml")
 
 
+@pytest.mark.parametrize("ext", [".gml", ".json", ".graphml"])
+def test_bool_and_tuple_colors_keep_their_classes_in_every_format(tmp_path, ext):
+    """GML wrote True as 1, merging it with a color 1 (3 colors read back as 2), and wrote
+    tuples as lists, which no reader took back; node-link JSON wrote tuples as lists too.
+    Every format now gives back as many colors, each on the same nodes."""
+
+    def classes(net):
+        return {
+            frozenset(str(lab) for lab, c in zip(net.labels, net.colors, strict=True) if c == k)
+            for k in set(net.colors.tolist())
+        }
+
+    for colors in ({0: True, 1: 1, 2: 2}, {0: (1, 2), 1: (1, 2), 2: 3}, {0: False, 1: 0, 2: 0}):
+        g = nx.path_graph(3)
+        nx.set_node_attributes(g, colors, "color")
+        write_graph(g, tmp_path / f"g{ext}")
+        back = read_graph(tmp_path / f"g{ext}")
+        assert classes(back) == classes(as_network(g))
+        if ext == ".json":
+            assert back.coloring() == colors and back.color_labels == as_network(g).color_labels
+
+
 @pytest.mark.parametrize("header", ["u,v", "from,to", "src,dst", "node1,node2", "to,from"])
 def test_csv_edgelist_header_words_that_are_nodes_make_a_first_edge(tmp_path, header):
     """A first row of header words ("u,v") was always dropped, so "u,v / v,w / w,x" lost

@@ -526,8 +526,9 @@ def _read_json(text: str, path: Path):
     edges_key = "links" if "links" in data and "edges" not in data else "edges"
     data.setdefault(edges_key, [])
     try:
-        # JSON has no tuples: turn list ids back into tuples so they can be node labels
-        data["nodes"] = [{**nd, "id": _hashable(nd["id"])} for nd in data["nodes"]]
+        # JSON has no tuples: turn lists back into tuples so that ids can be node labels
+        # and colors (written from tuples) color labels
+        data["nodes"] = [{k: _hashable(v) for k, v in nd.items()} for nd in data["nodes"]]
         data[edges_key] = [
             {**e, "source": _hashable(e.get("source")), "target": _hashable(e.get("target"))}
             if isinstance(e, dict)
@@ -1276,8 +1277,9 @@ def write_graph(
     direction in a ``# rescon: directed=...`` comment, and isolated nodes as one-token lines.
     GraphML and GML store labels as strings (GML in its ``label`` field), so non-string
     labels come back as strings (two labels that print alike, such as ``1`` and ``"1"``,
-    are refused); node-link JSON keeps ints and strings. GraphML writes colors of mixed
-    or non-scalar types as strings.
+    are refused); node-link JSON keeps ints and strings (and tuples, read back from
+    lists). GraphML writes colors of mixed or non-scalar types as strings, GML bool and
+    non-scalar ones.
     """
     import networkx as nx
 
@@ -1288,19 +1290,21 @@ def write_graph(
     kind = output_format(p, fmt)
     check_labels_writable(net.labels, p, fmt=fmt)
     g = net.to_networkx(color_attr=color_attr)
-    if kind == "graphml":
-        types = {type(c) for c in net.color_labels}
-        if len(types) > 1 or not types <= {str, int, float, bool}:
-            # GraphML types each key once (mixed types would split the colors over two
-            # keys) and knows only scalars: write such colors as strings
-            if len({str(c) for c in net.color_labels}) < net.n_colors:
-                raise GraphInputError(
-                    f"{p}: two colors print alike ({list(net.color_labels)!r}); GraphML "
-                    "would merge them, use node-link JSON (.json)"
-                )
-            nx.set_node_attributes(
-                g, {lab: str(c) for lab, c in net.coloring().items()}, color_attr
+    types = {type(c) for c in net.color_labels}
+    # GraphML types each key once (mixed types would split the colors over two keys) and
+    # knows only scalars; GML knows no bools (True is written as 1, merging with a color
+    # 1) nor tuples (read back as lists): write such colors as strings
+    if (kind == "graphml" and (len(types) > 1 or not types <= {str, int, float, bool})) or (
+        kind == "gml" and not types <= {str, int, float}
+    ):
+        if len({str(c) for c in net.color_labels}) < net.n_colors:
+            raise GraphInputError(
+                f"{p}: two colors print alike ({list(net.color_labels)!r}); "
+                f"{'GraphML' if kind == 'graphml' else 'GML'} would merge them, use "
+                "node-link JSON (.json)"
             )
+        nx.set_node_attributes(g, {lab: str(c) for lab, c in net.coloring().items()}, color_attr)
+    if kind == "graphml":
         payload = ("\n".join(nx.generate_graphml(g)) + "\n").encode("utf-8")
     elif kind == "gml":
         try:
