@@ -952,6 +952,31 @@ def test_csv_edgelist_header_words_that_are_nodes_make_a_first_edge(tmp_path, he
     assert read_graph(p).notes == ()
 
 
+def test_tsv_cells_may_hold_spaces(tmp_path):
+    """A .tsv whose two-column lines all use tabs is split at the tabs: "New York<TAB>Boston"
+    was the edge New - York with Boston dropped as a 'weight'. Elsewhere (.txt) the split
+    stays at any whitespace, and the note on the dropped column points at the tabs."""
+    text = "New York\tBoston\nBoston\tSan Jose\nSan Jose\tNew York\tt3\nLone\n"
+    p = tmp_path / "cities.tsv"
+    p.write_text(text)
+    net = read_graph(p)
+    assert net.labels == ("New York", "Boston", "San Jose", "Lone") and net.n_edges == 3
+    assert any("'New York' is one label" in note for note in net.notes)
+    assert any("extra columns" in note and "name the file" not in note for note in net.notes)
+    q = tmp_path / "cities.txt"
+    q.write_text(text)
+    net = read_graph(q)
+    assert "New" in net.labels
+    assert any("if 'New York' is one label, name the file .tsv" in note for note in net.notes)
+    # a .tsv with a space-separated line is read at any whitespace, as before
+    p.write_text("a b\nb\tc\n")
+    assert read_graph(p).labels == ("a", "b", "c")
+    # rescon writes .tsv with tabs, and reads it back
+    write_graph(nx.path_graph(3), tmp_path / "w.tsv")
+    assert "0\t1" in (tmp_path / "w.tsv").read_text()
+    assert read_graph(tmp_path / "w.tsv").n_edges == 2
+
+
 def test_csv_edgelist_first_edge_named_like_a_header_survives(tmp_path):
     """write_graph puts its own header in .csv edge lists, so an edge source -> target
     is not mistaken for one on reading."""

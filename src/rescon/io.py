@@ -20,13 +20,15 @@ format       extensions                      notes
                                              ``id``\\ s (with a note).
 ``json``     ``.json``                       networkx node-link JSON (``"edges"`` or the
                                              older ``"links"`` key). Ids keep their JSON
-                                             type; a list id becomes a tuple.
+                                             type; a list id (or color) becomes a tuple.
 ``edgelist`` ``.edgelist``, ``.edges``,      one ``u v`` per line (``u,v`` in ``.csv``),
              ``.txt``, ``.tsv``, ``.csv``    ``#`` starts a comment (so does a ``%`` at the
                                              start of a line), a line with one token
                                              declares an isolated node, further columns
                                              (weights) are ignored. Labels are strings;
-                                             an empty CSV cell (``,c``) is an error.
+                                             an empty CSV cell (``,c``) is an error. A
+                                             ``.tsv`` whose lines all use tabs is split
+                                             at the tabs (cells may hold spaces).
                                              ``u v`` means ``u -> v`` when directed.
                                              A ``.csv`` header ``source,target`` is
                                              skipped (``u,v``, ``from,to``... too,
@@ -620,6 +622,7 @@ def _read_edgelist(
         return body
 
     swap = False  # a reversed header: each row is the edge second -> first
+    spaced: tuple[int, str] | None = None  # a tab-separated cell holding a space
     if csv_style:
         rows = []
         for lineno, line in enumerate(text.splitlines(), 1):
@@ -684,16 +687,30 @@ def _read_edgelist(
 
         tokens_iter = csv_tokens()
     else:
+        bodies = []
+        for lineno, line in enumerate(text.splitlines(), 1):
+            m = _DIRECTED_MARK.match(line.strip())
+            if m:
+                mark = m.group(1).lower() == "true"
+            body = body_of(line, lineno)
+            if body.strip():
+                bodies.append((lineno, body))
+        # a .tsv whose lines of two columns all separate them by tabs: a cell may hold
+        # spaces ("New York<TAB>Boston" was the edge New - York, Boston a weight). Only
+        # for .tsv, whose name promises tabs: elsewhere "1 2<TAB>0.5" is an edge 1 - 2
+        by_tab = (
+            path.suffix.lower() == ".tsv"
+            and any("\t" in b for _, b in bodies)
+            and all("\t" in b or len(b.split()) < 2 for _, b in bodies)
+        )
 
         def gen():
-            nonlocal mark
-            for lineno, line in enumerate(text.splitlines(), 1):
-                m = _DIRECTED_MARK.match(line.strip())
-                if m:
-                    mark = m.group(1).lower() == "true"
-                toks = body_of(line, lineno).split()
-                if toks:
-                    yield lineno, toks
+            nonlocal spaced
+            for lineno, body in bodies:
+                cells = [c.strip() for c in body.split("\t") if c.strip()]
+                if spaced is None and "\t" in body and any(len(c.split()) > 1 for c in cells[:2]):
+                    spaced = (lineno, next(c for c in cells[:2] if len(c.split()) > 1))
+                yield lineno, cells if by_tab else body.split()
 
         tokens_iter = gen()
     for lineno, toks in tokens_iter:
@@ -745,8 +762,20 @@ def _read_edgelist(
     g = nx.MultiDiGraph() if directed else nx.MultiGraph()
     g.add_nodes_from(nodes)
     g.add_edges_from(edges)
+    if spaced is not None and by_tab:
+        notes.append(
+            f"line {spaced[0]}: columns are separated by tabs, so {spaced[1]!r} is one label "
+            "(spaces inside a cell are part of it)"
+        )
     if extra_cols:
-        notes.append(f"ignored extra columns (e.g. weights) on {extra_cols} line(s)")
+        note = f"ignored extra columns (e.g. weights) on {extra_cols} line(s)"
+        if spaced is not None and not by_tab:
+            # "New York<TAB>Boston" in a .txt: the columns were split at the space too
+            note += (
+                f"; line {spaced[0]} separates its columns by tabs: if {spaced[1]!r} is one "
+                "label, name the file .tsv"
+            )
+        notes.append(note)
     if percent:
         notes.append(f"skipped {percent} line(s) starting with '%' as comments")
     if inner_hash is not None:
@@ -1327,10 +1356,12 @@ def write_graph(
         # CSV cells quoted where needed: "Paris, FR" was written bare and read back as
         # the two nodes Paris and FR
         writer = csv.writer(buf, lineterminator="\n") if sep == "," else None
+        # a .tsv gets the tabs its name promises (labels hold no whitespace either way)
+        gap = "\t" if p.suffix.lower() == ".tsv" and sep == " " else " "
 
         def row(cells: list[str]) -> None:
             if writer is None:
-                buf.write(" ".join(cells) + "\n")
+                buf.write(gap.join(cells) + "\n")
             else:
                 writer.writerow(cells)
 
