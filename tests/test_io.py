@@ -488,6 +488,19 @@ def test_colors_csv_node_named_id_is_not_a_header(tmp_path):
     assert net.coloring() == {"id": "x", "b": "y"}
 
 
+def test_colors_csv_of_a_node_named_node_reads_back(tmp_path):
+    """write_colors heads every CSV with 'node,color': for a graph with a node called
+    'node' that row was read as its color, and the file's own row for it as a second
+    color ("node 'node' has two colors"). A header word that comes again as a node
+    further down is the header."""
+    g = nx.Graph([("node", "a"), ("a", "b")])
+    nx.set_node_attributes(g, {"node": "x", "a": "y", "b": "x"}, "color")
+    write_colors(g, tmp_path / "c.csv")
+    write_graph(nx.Graph(g.edges), tmp_path / "g.txt")
+    net = read_graph(tmp_path / "g.txt", colors=tmp_path / "c.csv")
+    assert net.coloring() == {"node": "x", "a": "y", "b": "x"}
+
+
 def test_colors_mapping_and_color_attr(tmp_path):
     """colors= may be a mapping; color_attr= picks another node attribute."""
     g = nx.Graph()

@@ -872,8 +872,7 @@ def _read_colors(path: str | os.PathLike, nodes: Iterable[Hashable] | None) -> t
                 out[k] = v
         return out, False
     node_strs = None if nodes is None else {str(x) for x in nodes}
-    out = {}
-    first = True
+    rows = []
     for lineno, line in enumerate(text.splitlines(), 1):
         body = _strip_csv_comment(line)
         if not body.strip():
@@ -881,14 +880,15 @@ def _read_colors(path: str | os.PathLike, nodes: Iterable[Hashable] | None) -> t
         row = [c.strip() for c in next(csv.reader([body], skipinitialspace=True))]
         while row and row[-1] == "":
             row.pop()
-        if first:
-            first = False
-            if (
-                row
-                and row[0].lower() in _NODE_HEADER_WORDS
-                and (node_strs is None or row[0] not in node_strs)
-            ):
-                continue
+        rows.append((lineno, body, row))
+    if rows and rows[0][2] and rows[0][2][0].lower() in _NODE_HEADER_WORDS:
+        word = rows[0][2][0]
+        # a header, unless the graph has a node of that name; even then, when the node
+        # comes again further down (write_colors puts "node,color" above every file)
+        if node_strs is None or word not in node_strs or any(r[:1] == [word] for *_, r in rows[1:]):
+            rows = rows[1:]
+    out = {}
+    for lineno, body, row in rows:
         if len(row) != 2 or not row[0] or not row[1]:
             # the row as written: a count of cells misled where empty ones were dropped
             raise GraphInputError(
