@@ -161,6 +161,13 @@ def test_force_new_after_a_killed_sweep_ignores_the_old_wal(tmp_path):
         ("colors: [1, 2]", "colors: [2, 2]", "repeated values"),
         ("algorithms: [wmsr]", "algorithms: [wmsr, wmsr]", "repeated values"),
         ("k: [1, 3]", "k: [3, 3]", "repeated values"),
+        # two spellings of one attack: the same runs under other seeds, two lines per view
+        (
+            "attacks: [worst_case]",
+            'attacks: ["constant:value=1000", worst_case, "constant:value=1e3"]',
+            r"attacks\[2\]: 'constant:value=1e3' is the attack 'constant:value=1000' again",
+        ),
+        ("attacks: [worst_case]", 'attacks: ["ramp", "ramp:rate=1"]', "is the attack 'ramp'"),
     ],
 )
 def test_repeated_axis_values_are_refused(old, new, needle):

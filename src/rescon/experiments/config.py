@@ -525,6 +525,7 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
 
     Fs = axis("F", lambda p, v: _int(doc, p, v, minimum=0, maximum=MAX_F))
     attacks = axis("attacks", lambda p, v: _attack(doc, p, v))
+    _no_repeated_attacks(doc, attacks)
     algorithms = axis("algorithms", lambda p, v: _choice(doc, p, v, ALGORITHMS, "algorithm"))
 
     settings = {}
@@ -682,6 +683,22 @@ def _attack(doc: _Doc, path: tuple, value: Any) -> str:
     except (ValueError, TypeError) as exc:
         raise doc.error(path, f"unknown or invalid attack {spec!r}: {exc}") from None
     return spec
+
+
+def _no_repeated_attacks(doc: _Doc, attacks: tuple[str, ...]) -> None:
+    """Refuse two spellings of one attack ("constant", "constant:value=1e3"): each would
+    be a task of its own, the same runs under other seeds, and a line of its own in every
+    view. The specs are kept as written (they are part of the config's hash)."""
+    from rescon.consensus.attacks import parse_attack
+
+    seen: dict[str, str] = {}
+    for i, spec in enumerate(attacks):
+        key = spec if spec == "worst_case" else parse_attack(spec).spec()
+        if key in seen:
+            raise doc.error(
+                ("attacks", i), f"{spec!r} is the attack {seen[key]!r} again (both are {key!r})"
+            )
+        seen[key] = spec
 
 
 def _target(doc: _Doc, path: tuple, value: str) -> None:
