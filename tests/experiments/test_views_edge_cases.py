@@ -125,3 +125,16 @@ def test_bins_are_reported_at_their_true_centres():
     assert t["count"].tolist() == [3, 2, 3]
     one = views.aggregate(pd.DataFrame({"k": [2.5] * 4, "y": [1.0] * 4}), "k", "y", bins=3)
     assert one["k"].tolist() == [2.5] and one["count"].tolist() == [4]
+
+
+def test_no_value_at_all_counts_colored_graphs_for_a_per_graph_column():
+    """Eight task rows of two colored graphs, none with a proven figure: the error says
+    2 colored graphs (each counted once, as everywhere for that column), not "2 rows"
+    of a table that has 8."""
+    df = _frame()
+    df["colored_F_total"] = pd.array([pd.NA] * len(df), dtype="Float64")
+    with pytest.raises(Exception, match=r"2 colored graphs without colored_F_total"):
+        views.aggregate(df, "colors", "colored_F_total")
+    with pytest.raises(Exception, match=r"8 rows without agreement"):
+        df["agreement"] = pd.array([pd.NA] * len(df), dtype="boolean")
+        views.aggregate(df, "colors", "agreement")

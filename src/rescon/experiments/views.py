@@ -336,7 +336,10 @@ def aggregate(df, x: str, y: str, by: str | None = None, *, bins: int | None = N
             left_out[name] = int(missing.sum())
             df, values = df[~missing], values[~missing]
     if df.empty:
-        why = ", ".join(f"{n} rows without {c}" for c, n in left_out.items() if n)
+        # a per-graph column counts each colored graph once (the rows repeat it per
+        # attack and algorithm): say graphs, or the count reads as too few rows
+        unit = "colored graphs" if per_graph else "rows"
+        why = ", ".join(f"{n} {unit} without {c}" for c, n in left_out.items() if n)
         if source in _FIGS:
             why += f"; a figure not proven is NULL, its bounds are in {y}_lower / {y}_upper"
         raise GraphInputError(f"no row has both {y!r} and {x!r} to aggregate ({why})")
