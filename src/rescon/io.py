@@ -1310,11 +1310,21 @@ def write_graph(
     lists). GraphML writes colors of mixed or non-scalar types as strings, GML bool and
     non-scalar ones.
     """
-    import networkx as nx
-
     from rescon.network import as_network
 
     net = as_network(graph, color_attr=color_attr)
+    p = Path(path)
+    atomic_write(p, graph_payload(net, p, fmt=fmt, color_attr=color_attr))
+
+
+def graph_payload(
+    net: Any, path: str | os.PathLike, *, fmt: str | None = None, color_attr: str = "color"
+) -> bytes:
+    """The bytes :func:`write_graph` would write for the :class:`~rescon.Network` ``net``
+    to ``path``, or the :class:`GraphInputError` it would raise; nothing is written (a
+    dry run tells, before a long search, whether its result can be written)."""
+    import networkx as nx
+
     p = Path(path)
     kind = output_format(p, fmt)
     check_labels_writable(net.labels, p, fmt=fmt)
@@ -1373,7 +1383,7 @@ def write_graph(
             if i not in touched:
                 row([_edgelist_token(lab, p, sep)])
         payload = buf.getvalue().encode("utf-8")
-    atomic_write(p, payload)
+    return payload
 
 
 def write_colors(graph: Any, path: str | os.PathLike, *, color_attr: str = "color") -> None:

@@ -558,3 +558,24 @@ def test_design_errors_name_the_flags_not_the_python_parameters(tmp_path, capsys
     assert "give --cost as color=value pairs" in err and "`" not in err
     assert main([*base, "--colors", "2"]) == 2
     assert "--fixed uses 3 colors, more than --colors 2" in capsys.readouterr().err
+
+
+def test_augment_colors_the_out_format_cannot_hold_are_refused_before_the_search(
+    tmp_path, capsys, monkeypatch
+):
+    """augment keeps the input's colors: colors GraphML would merge (True and "True")
+    end the run before the search, which used to run and then fail at the write."""
+    import rescon.design as design
+
+    def no_search(*args, **kwargs):
+        raise AssertionError("the search ran")
+
+    monkeypatch.setattr(design, "min_edge_augmentation", no_search)
+    g = nx.cycle_graph(4)
+    nx.set_node_attributes(g, {0: True, 1: "True", 2: 1, 3: 1}, "color")
+    src = tmp_path / "colored.json"
+    src.write_text(json.dumps(nx.node_link_data(g, edges="edges")))
+    out = tmp_path / "out.graphml"
+    assert main(["augment", str(src), "--target", "r=2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "two colors print alike" in err and not out.exists()

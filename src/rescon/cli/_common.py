@@ -144,15 +144,18 @@ def say_flags(exc: Exception, names: Iterable[tuple[str, str]]) -> Exception:
     return GraphInputError(msg)
 
 
-def check_graph_out(path: str | None, *, colored: bool, labels: Iterable[Any] = ()) -> None:
+def check_graph_out(
+    path: str | None, *, colored: bool, labels: Iterable[Any] = (), network: Any = None
+) -> None:
     """Fail before any work when ``--out`` cannot take the result: a directory, a missing
     parent directory, an edge list for a colored result (edge lists hold no colors, and
-    for ``design`` the coloring *is* the result), or input node ``labels`` (which the
-    result keeps) that the format cannot write back as themselves."""
+    for ``design`` the coloring *is* the result), input node ``labels`` (which the result
+    keeps) that the format cannot write back as themselves, or an input ``network`` whose
+    labels and colors the result keeps (augment) that it cannot write at all."""
     if not path:
         return
     from rescon.errors import GraphInputError
-    from rescon.io import check_labels_writable, check_output_path, output_format
+    from rescon.io import check_labels_writable, check_output_path, graph_payload, output_format
 
     check_output_path(path, "--out")
     if colored and output_format(path) == "edgelist":
@@ -161,6 +164,8 @@ def check_graph_out(path: str | None, *, colored: bool, labels: Iterable[Any] = 
         )
     try:
         check_labels_writable(labels, path)
+        if network is not None:
+            graph_payload(network, path)
     except GraphInputError as exc:
         raise GraphInputError(f"--out {exc}") from None
 

@@ -81,7 +81,7 @@ def run(args) -> int:
         dropped.append(f"the file's colors are not kept ({exc})")
     # before the search; the augmented graph keeps the input's colors
     check_distinct_paths({"FILE": args.file, "--colors": args.colors}, {"--out": args.out})
-    check_graph_out(args.out, colored=net.n_colors > 1, labels=net.labels)
+    check_graph_out(args.out, colored=net.n_colors > 1, network=net)
     res = min_edge_augmentation(net, args.target, method=args.method, time_limit=args.time_limit)
     out = write_result_graph(res, args)
     notes = list(dict.fromkeys([*net.notes, *dropped, *res.notes]))

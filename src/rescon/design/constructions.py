@@ -319,7 +319,7 @@ def _grow(
     # new nodes never print like a start node (GraphML start files have string ids)
     labels = fresh_labels(g.nodes)
     used: dict[str, int] = {}
-    steps = []
+    steps: list[dict[str, Any]] = []
     while g.number_of_nodes() < n_nodes:
         classes = _by_color(g)
         ok = [x for x in cands if _applicable(x, classes, r, s, kind)]
