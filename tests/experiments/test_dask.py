@@ -121,9 +121,11 @@ def test_core_does_not_import_dask():
     assert out.returncode == 0, out.stderr
 
 
-def test_a_service_that_is_not_dask_is_one_line(tmp_path):
-    """A --scheduler address where some other TCP service answers (here: one that replies
-    like a web server) fails with the one-line "no Dask scheduler answered" error, without
+@pytest.mark.parametrize("reply", [b"HTTP/1.0 200 OK\r\n\r\nhello", b""], ids=["web", "silent"])
+def test_a_service_that_is_not_dask_is_one_line(tmp_path, reply):
+    """A --scheduler address where some other TCP service answers (one that replies like
+    a web server, or one that stays silent until spoken to, on which the client hung past
+    --scheduler-timeout) fails with the one-line "no Dask scheduler answered" error, without
     the traceback that the half-started client's cleanup printed under it ("Exception
     ignored in ... Client.__del__"), and without creating the database."""
     import os
@@ -142,7 +144,13 @@ def test_a_service_that_is_not_dask_is_one_line(tmp_path):
             except OSError:
                 return
             with conn:
-                conn.sendall(b"HTTP/1.0 200 OK\r\n\r\nhello")
+                if reply:
+                    conn.sendall(reply)
+                else:
+                    # silent until the client speaks, as a web server (or the scheduler's
+                    # dashboard) is: distributed.Client waited for ever, whatever its
+                    # timeout
+                    conn.recv(1)
 
     threading.Thread(target=answer, daemon=True).start()
     (tmp_path / "c.yaml").write_text(TINY)

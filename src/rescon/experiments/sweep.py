@@ -166,7 +166,7 @@ def connect_scheduler(address: str, *, timeout: float = SCHEDULER_TIMEOUT):
         )
     scheme, _, rest = address.partition("://")
     if scheme in ("tcp", "tls", "ws", "wss"):  # Dask's transports over TCP
-        _probe_tcp(address, rest, timeout)
+        _probe_tcp(address, rest, timeout, handshake=scheme == "tcp")
     from rescon.errors import require
 
     distributed = require("distributed", "sweep")
@@ -200,23 +200,51 @@ def _collect_quietly() -> None:
         sys.unraisablehook = hook
 
 
-def _probe_tcp(address: str, hostport: str, timeout: float) -> None:
-    """Fail in milliseconds on a refused connection (Dask would retry until its timeout)."""
+#: a Dask handshake is a small message; a first 8-byte length above this is some other
+#: protocol's text read as a number ("HTTP/1.0" is 3.5e18 bytes)
+_HANDSHAKE_MAX_BYTES = 1 << 20
+
+
+def _probe_tcp(address: str, hostport: str, timeout: float, *, handshake: bool) -> None:
+    """Fail in milliseconds on a refused connection (Dask would retry until its timeout).
+
+    With ``handshake`` (plain tcp://), also wait up to ``timeout`` for the first bytes a
+    Dask scheduler sends as soon as it accepts (its handshake, an 8-byte length first): a
+    service that stays silent (a web server, the scheduler's own dashboard port) kept
+    ``distributed.Client`` waiting for ever, whatever its timeout."""
     import socket
+    import struct
 
     host, sep, port = hostport.rpartition(":")
     if not sep or not port.isdigit():
         raise SchedulerError(f"--scheduler {address!r}: expected an address like tcp://HOST:PORT")
     host = host.strip("[]") or "127.0.0.1"
     try:
-        with socket.create_connection((host, int(port)), timeout=timeout):
-            pass
+        with socket.create_connection((host, int(port)), timeout=timeout) as sock:
+            if not handshake:
+                return
+            head = b""
+            try:
+                while len(head) < 8:
+                    more = sock.recv(8 - len(head))
+                    if not more:
+                        break
+                    head += more
+            except TimeoutError:
+                pass
     except OSError as exc:
         reason = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
         raise SchedulerError(
             f"--scheduler {address}: cannot reach the Dask scheduler ({reason}); "
             "is `dask scheduler` running there?"
         ) from None
+    if len(head) < 8 or not 0 < struct.unpack("<Q", head)[0] <= _HANDSHAKE_MAX_BYTES:
+        said = "nothing" if not head else repr(head)
+        raise SchedulerError(
+            f"--scheduler {address}: no Dask scheduler answered there (the service sent "
+            f"{said} within {timeout:g} s, where a scheduler greets at once; the dashboard "
+            "port, or another service?)"
+        )
 
 
 # ------------------------------------------------------------------------------ the run
