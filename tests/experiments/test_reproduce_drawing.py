@@ -239,3 +239,30 @@ def test_trajectory_legend_lists_colors_in_label_order_then_adversaries():
     ax = rescon.simulate(g, F=1, adversaries=[0], steps=5, seed=1).plot()
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert texts == ["color a", "color b", "color c", "adversary"]
+
+
+def test_labels_with_dollar_signs_are_drawn_as_written(tmp_path):
+    """Node, color and column values come from files: matplotlib took "$x^$" for math and
+    failed at the save with a parse traceback (and drew "$b$" as an italic b). Drawings,
+    trajectories and sweep plots show them as written."""
+    import pandas as pd
+
+    import rescon
+    from rescon.plotting import save_figure
+    from rescon.plotting.sweeps import plot_table
+
+    g = nx.relabel_nodes(nx.complete_graph(3), {0: "$x^$", 1: "$b$", 2: "c"})
+    nx.set_node_attributes(g, {"$x^$": "$y^$", "$b$": "q", "c": "q"}, "color")
+    ax = draw_network(g, title="plain")
+    texts = [t.get_text() for t in ax.texts] + [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "$x^$" in texts and "$b$" in texts and "$y^$ (1)" in texts
+    save_figure(ax.figure, tmp_path / "net.png")
+    ax = rescon.simulate(g, F=0, steps=3, seed=1).plot()
+    assert "color $y^$" in [t.get_text() for t in ax.get_legend().get_texts()]
+    save_figure(ax.figure, tmp_path / "traj.png")
+    table = pd.DataFrame(
+        {"x": ["$a^$", "b"], "y": [1.0, 2.0], "y_sem": [0.1, 0.1], "g": ["$c^$", "$c^$"]}
+    )
+    ax = plot_table(table, "x", "y", "g")
+    save_figure(ax.figure, tmp_path / "sweep.png")
+    assert all((tmp_path / f).stat().st_size > 0 for f in ("net.png", "traj.png", "sweep.png"))

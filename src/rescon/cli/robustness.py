@@ -343,10 +343,11 @@ def _file_name(path: str) -> str:
 
 
 def _save_drawing(net, certificate, path: str, title: str) -> None:
-    from rescon.plotting import save_figure
+    from rescon.plotting import literal_text, save_figure
     from rescon.plotting.graphs import draw_network
 
     ax = draw_network(net, title=title, certificate=certificate)
+    literal_text([ax.title])  # it names the file, which may hold a '$'
     save_figure(ax.figure, path, tight=True)
 
 

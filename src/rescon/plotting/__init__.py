@@ -19,6 +19,16 @@ __all__ = ["FIGURE_FORMATS", "check_figure_path", "save_figure"]
 FIGURE_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
 
 
+def literal_text(texts) -> None:
+    """Draw these matplotlib Text artists as the plain text they hold.
+
+    Node labels, color labels and column values come from the user's files: matplotlib
+    read a label such as ``$x^$`` as math and failed with a parse traceback at the save
+    (``$b$`` drew an italic b). Titles given by the user may still use math."""
+    for t in texts:
+        t.set_parse_math(False)
+
+
 def check_figure_path(path: str | Path, what: str = "figure file") -> Path:
     """``path`` as a Path, or a one-line error if no figure can be written there: an
     extension outside :data:`FIGURE_FORMATS` (matplotlib would silently append ``.png``),

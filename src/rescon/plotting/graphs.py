@@ -242,6 +242,7 @@ def draw_network(
             fontsize=9,
             zorder=4,
             fontweight="bold" if lab in adv else "normal",
+            parse_math=False,  # labels from files: "$x^$" is a label, not math
         )
 
     if net.n_colors > 1 or net.color_labels[0] != 0:
@@ -289,9 +290,12 @@ def draw_network(
             )
         )
     if legend:
-        ax.legend(
+        from rescon.plotting import literal_text
+
+        shown = ax.legend(
             handles=legend, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False
         )
+        literal_text(shown.get_texts())
     if title:
         ax.set_title(title, fontsize=10)
     ax.set_aspect("equal")

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from rescon.plotting import save_figure
+from rescon.plotting import literal_text, save_figure
 
 __all__ = ["plot_table", "plot_tables", "save_figure"]
 
@@ -79,6 +79,7 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
         )
     if categories is not None:
         ax.set_xticks(np.arange(len(categories)), categories)
+        literal_text(ax.get_xticklabels())
     else:
         xs = np.unique(table[x].to_numpy(dtype=float))
         if 0 < xs.size <= 15 and np.all(xs == np.round(xs)):
@@ -89,7 +90,7 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
         ax.set_ylim(-0.03, 1.03)
     ax.grid(True, alpha=0.3)
     if by is not None:
-        ax.legend()
+        literal_text(ax.legend().get_texts())
     if title:
         ax.set_title(title)
     return ax

@@ -129,5 +129,10 @@ def plot_trajectories(
         # colors in label order, adversaries last (they are drawn in node order)
         handles, names = ax.get_legend_handles_labels()
         pairs = sorted(zip(handles, names, strict=True), key=lambda hn: hn[1] == "adversary")
-        ax.legend([h for h, _ in pairs], [n for _, n in pairs], loc="best", fontsize="small")
+        from rescon.plotting import literal_text
+
+        shown = ax.legend(
+            [h for h, _ in pairs], [n for _, n in pairs], loc="best", fontsize="small"
+        )
+        literal_text(shown.get_texts())
     return ax
