@@ -266,3 +266,28 @@ def test_labels_with_dollar_signs_are_drawn_as_written(tmp_path):
     ax = plot_table(table, "x", "y", "g")
     save_figure(ax.figure, tmp_path / "sweep.png")
     assert all((tmp_path / f).stat().st_size > 0 for f in ("net.png", "traj.png", "sweep.png"))
+
+
+def test_many_colors_get_distinct_fills_and_a_legend_in_columns():
+    """Ten fills were cycled, so colors 1 and 11 looked alike, and a 36-entry legend ran
+    off the figure: every color now has its own fill, the same in the network drawing and
+    the trajectories, and long legends stand beside the axes in columns."""
+    import rescon
+
+    assert len(set(palette(60))) == 60 and palette(60)[:10] == palette()
+    g = nx.random_regular_graph(4, 40, seed=1)
+    nx.set_node_attributes(g, {v: f"c{v % 36}" for v in g}, "color")
+    ax = draw_network(g)
+    legend = ax.get_legend()
+    fills = {h.get_markerfacecolor() for h in legend.legend_handles}
+    assert len(fills) == 36 and _beside_and_within(ax)
+    traj = rescon.simulate(g, F=0, steps=3, seed=1).plot()
+    lines = {ln.get_label(): ln.get_color() for ln in traj.get_lines() if ln.get_label()[0] != "_"}
+    assert len(set(lines.values())) == 36 and _beside_and_within(traj)
+
+
+def _beside_and_within(ax) -> bool:
+    """The legend stands right of the axes and no taller than the figure."""
+    ax.figure.canvas.draw()
+    box, frame = ax.get_legend().get_window_extent(), ax.get_window_extent()
+    return box.x0 >= frame.x1 - 1 and box.height <= ax.figure.bbox.height

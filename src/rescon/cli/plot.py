@@ -126,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
     from rescon.plotting.sweeps import plot_tables, save_figure
 
     fig = plot_tables(tables, args.x, args.y, args.by, title=args.title)
-    save_figure(fig, out)
+    save_figure(fig, out, tight=True)  # a legend beside the axes (many groups) included
     if args.json:
         print_json(
             {

@@ -29,6 +29,24 @@ def literal_text(texts) -> None:
         t.set_parse_math(False)
 
 
+#: legend entries per column: a taller legend ran off the figure (36 colors)
+LEGEND_ROWS = 20
+
+
+def legend_layout(entries: int) -> dict:
+    """``ax.legend`` keywords for ``entries`` entries: inside the axes for a few, beside
+    them in columns of :data:`LEGEND_ROWS` for more (a long legend over the lines hid the
+    data and ran past the bottom edge)."""
+    if entries <= 8:
+        return {"loc": "best"}
+    return {
+        "loc": "upper left",
+        "bbox_to_anchor": (1.0, 1.0),
+        "ncols": -(-entries // LEGEND_ROWS),
+        "frameon": False,
+    }
+
+
 def check_figure_path(path: str | Path, what: str = "figure file") -> Path:
     """``path`` as a Path, or a one-line error if no figure can be written there: an
     extension outside :data:`FIGURE_FORMATS` (matplotlib would silently append ``.png``),

@@ -32,13 +32,26 @@ _PALETTE = (
 )
 
 
-def palette() -> tuple[str, ...]:
-    """Fill colors, in the sorted order of the color labels (cycled).
+def palette(n: int | None = None) -> tuple[str, ...]:
+    """Fill colors, in the sorted order of the color labels.
 
     Colors are ranked by their labels (numbers numerically, else as strings), so ``C1``,
-    ``C2``, ``C3`` get the same fills in every drawing whatever the node order.
+    ``C2``, ``C3`` get the same fills in every drawing whatever the node order. The first
+    ten are fixed; ``n`` above ten adds as many more, all distinct (cycling ten fills
+    drew colors 1 and 11 alike), from evenly spaced hues.
     """
-    return _PALETTE
+    if n is None or n <= len(_PALETTE):
+        return _PALETTE
+    import colorsys
+
+    extra = n - len(_PALETTE)
+    # golden-ratio hue steps keep neighbours in rank apart; two lightness levels
+    more = []
+    for i in range(extra):
+        hue = (0.13 + i * 0.618033988749895) % 1.0
+        r, g, b = colorsys.hls_to_rgb(hue, 0.45 if i % 2 else 0.65, 0.75)
+        more.append(f"#{round(r * 255):02X}{round(g * 255):02X}{round(b * 255):02X}")
+    return _PALETTE + tuple(more)
 
 
 def _color_ranks(labels: tuple) -> list[int]:
@@ -206,7 +219,8 @@ def draw_network(
     adv = set(adversaries or ())
     sides = _certificate_sides(net, certificate)
     rank = _color_ranks(net.color_labels)
-    fills = [_PALETTE[rank[int(c)] % len(_PALETTE)] for c in net.colors]
+    shades = palette(net.n_colors)
+    fills = [shades[rank[int(c)]] for c in net.colors]
     xs = [pos[lab][0] for lab in net.labels]
     ys = [pos[lab][1] for lab in net.labels]
     edgecolors = ["black" if lab in adv else "#333333" for lab in net.labels]
@@ -256,7 +270,7 @@ def draw_network(
                     marker="o",
                     ls="",
                     markersize=9,
-                    markerfacecolor=_PALETTE[rank[c] % len(_PALETTE)],
+                    markerfacecolor=shades[rank[c]],
                     markeredgecolor="#333333",
                     label=f"{lab} ({sizes[c]})",
                 )
@@ -290,10 +304,15 @@ def draw_network(
             )
         )
     if legend:
-        from rescon.plotting import literal_text
+        from rescon.plotting import LEGEND_ROWS, literal_text
 
         shown = ax.legend(
-            handles=legend, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False
+            handles=legend,
+            loc="upper left",
+            bbox_to_anchor=(1.0, 1.0),
+            fontsize=8,
+            frameon=False,
+            ncols=-(-len(legend) // LEGEND_ROWS),  # a tall legend ran off the figure
         )
         literal_text(shown.get_texts())
     if title:

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from rescon.plotting import literal_text, save_figure
+from rescon.plotting import legend_layout, literal_text, save_figure
 
 __all__ = ["plot_table", "plot_tables", "save_figure"]
 
@@ -61,7 +61,11 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
     if not pd.api.types.is_numeric_dtype(table[x].dtype):  # bools are numeric (0/1)
         categories = sorted({str(v) for v in table[x]})
         where = {c: i for i, c in enumerate(categories)}
-    for value, part in groups:
+    # matplotlib's color cycle repeats after ten lines: more groups get distinct colors
+    from rescon.plotting.graphs import palette
+
+    shades = palette(len(groups)) if len(groups) > 10 else None
+    for k, (value, part) in enumerate(groups):
         part = part.sort_values(x)
         label = None if by is None else f"{by} = {value}"
         xs_part = (
@@ -76,6 +80,7 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
             marker="o",
             capsize=3,
             label=label,
+            **({} if shades is None else {"color": shades[k]}),
         )
     if categories is not None:
         ax.set_xticks(np.arange(len(categories)), categories)
@@ -90,7 +95,8 @@ def plot_table(table, x: str, y: str, by: str | None = None, *, ax=None, title: 
         ax.set_ylim(-0.03, 1.03)
     ax.grid(True, alpha=0.3)
     if by is not None:
-        literal_text(ax.legend().get_texts())
+        entries = len(ax.get_legend_handles_labels()[0])
+        literal_text(ax.legend(**legend_layout(entries)).get_texts())
     if title:
         ax.set_title(title)
     return ax

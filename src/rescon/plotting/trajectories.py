@@ -72,8 +72,8 @@ def plot_trajectories(
         ax = Figure(figsize=(7, 4)).add_subplot()
     steps = np.arange(traj.shape[0])
     # the fills of draw_network: ranked by color label, so both figures share one key
-    fills = palette()
     distinct = tuple(dict.fromkeys(result.colors))
+    fills = palette(len(distinct))
     rank = dict(zip(distinct, _color_ranks(distinct), strict=True))
     order = sorted(range(len(result.labels)), key=lambda i: rank[result.colors[i]])
     seen: set = set()
@@ -129,10 +129,13 @@ def plot_trajectories(
         # colors in label order, adversaries last (they are drawn in node order)
         handles, names = ax.get_legend_handles_labels()
         pairs = sorted(zip(handles, names, strict=True), key=lambda hn: hn[1] == "adversary")
-        from rescon.plotting import literal_text
+        from rescon.plotting import legend_layout, literal_text
 
         shown = ax.legend(
-            [h for h, _ in pairs], [n for _, n in pairs], loc="best", fontsize="small"
+            [h for h, _ in pairs],
+            [n for _, n in pairs],
+            fontsize="small",
+            **legend_layout(len(pairs)),
         )
         literal_text(shown.get_texts())
     return ax
