@@ -910,6 +910,15 @@ def test_labels_that_print_alike_are_refused(tmp_path, ext):
     assert read_graph(tmp_path / "g.json").labels == (1, "1")
 
 
+def test_text_formats_write_a_tuple_label_alike(tmp_path):
+    """GML wrote the label (1, 2) as "(1,2)" (networkx's own stringizer) where GraphML and
+    edge lists write "(1, 2)": one graph read back under other labels by format."""
+    g = nx.Graph([((1, 2), "a"), (3, "a")])
+    for ext in (".gml", ".graphml", ".csv"):
+        write_graph(g, tmp_path / f"g{ext}")
+        assert read_graph(tmp_path / f"g{ext}").labels == ("(1, 2)", "a", "3"), ext
+
+
 def test_graphml_mixed_and_tuple_colors_become_strings(tmp_path):
     """GraphML has one scalar type per key: mixed-type or tuple colors are written as
     strings (still one color per distinct value)."""

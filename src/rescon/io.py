@@ -1346,6 +1346,9 @@ def graph_payload(
     if kind == "graphml":
         payload = ("\n".join(nx.generate_graphml(g)) + "\n").encode("utf-8")
     elif kind == "gml":
+        # the label field as str(label), as GraphML and edge lists write it: networkx's
+        # own stringizer wrote the tuple (1, 2) as "(1,2)"
+        g = nx.relabel_nodes(g, {v: str(v) for v in g})
         try:
             payload = ("\n".join(nx.generate_gml(g)) + "\n").encode("utf-8")
         except nx.NetworkXError as exc:

@@ -171,3 +171,12 @@ def test_a_service_that_is_not_dask_is_one_line(tmp_path, reply):
     assert "no Dask scheduler answered" in out.stderr
     assert "Traceback" not in out.stderr and len(out.stderr.strip().splitlines()) == 1
     assert not db.exists()
+
+
+def test_an_empty_scheduler_address_is_refused(tmp_path):
+    """--scheduler "" ran locally with exit 0, as if no scheduler had been given."""
+    cfg = parse_config(CONFIG, source="dask.yaml")
+    db = tmp_path / "never.sqlite"
+    with pytest.raises(SchedulerError, match="tcp://HOST:PORT"):
+        run_sweep(cfg, db, scheduler="", progress=False)
+    assert not db.exists()

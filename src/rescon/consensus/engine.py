@@ -210,7 +210,10 @@ def resolve_weights(net: Network, weights: Any) -> tuple[np.ndarray, np.ndarray]
         w_self = np.zeros(n)
         for lab in net.labels:
             if lab not in weights:
-                raise GraphInputError(f"weights: no row for node {lab!r}")
+                raise GraphInputError(
+                    f"weights: no row for node {lab!r} (a mapping is node -> {{in-neighbour: "
+                    "weight}, with the node itself for its self weight)"
+                )
         for lab, row in weights.items():
             try:
                 i = net.index_of(lab)
@@ -689,7 +692,8 @@ def simulate(
     weights : array (n, n), scipy sparse, pandas DataFrame, mapping, or None
         ``None`` = uniform. Otherwise ``W[i, j]`` is the weight node ``i`` gives to
         in-neighbour ``j`` (a DataFrame: the entry at row label ``i``, column label ``j``,
-        whatever their order) and ``W[i, i]`` its self weight; each must be ``> 0``, rows must
+        whatever their order; a mapping: ``{i: {j: W[i, j], ...}, ...}`` by node labels,
+        one row per node) and ``W[i, i]`` its self weight; each must be ``> 0``, rows must
         sum to 1, and each round weights are renormalised over the kept set (so every used
         weight is ``>= alpha = min W > 0``). Not supported with a time-varying network.
     byzantine : bool or None

@@ -323,7 +323,8 @@ def run_sweep(
     # connect before touching the database, so a bad address changes nothing
     client = (
         connect_scheduler(scheduler, timeout=scheduler_timeout)
-        if scheduler and executor is None
+        # "" is no address (it ran locally, as if no --scheduler had been given)
+        if scheduler is not None and executor is None
         else None
     )
     try:
