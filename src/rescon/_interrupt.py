@@ -63,20 +63,27 @@ def run(
     if threading.current_thread() is not threading.main_thread():
         return fn()
     box: dict[str, Any] = {}
+    # the end of fn is waited for on an Event, not with Thread.join: a KeyboardInterrupt
+    # inside join() makes CPython mark a running thread as stopped (threading's
+    # _wait_for_tstate_lock releases the lock the live thread holds), so the join after
+    # stop() returned at once, and the interpreter exited under a running CP-SAT search
+    # ("terminate called without an active exception", SIGABRT)
+    done = threading.Event()
 
     def target() -> None:
         try:
             box["value"] = fn()
         except BaseException as exc:  # re-raised in the caller's thread
             box["error"] = exc
+        finally:
+            done.set()
 
     worker = threading.Thread(target=target, name="rescon-solver", daemon=True)
     if stop is not None:
         _stoppers.append(stop)
     try:
         worker.start()
-        while worker.is_alive():
-            worker.join(0.1)
+        while not done.wait(0.1):
             if _requested.is_set():
                 if stop is not None:
                     stop()
@@ -85,7 +92,7 @@ def run(
     except KeyboardInterrupt:
         if stop is not None:
             stop()
-            worker.join()
+            done.wait()
         raise
     finally:
         if stop is not None:

@@ -137,6 +137,25 @@ def test_plain_ctrl_c_stops_cpsat_and_raises():
     assert solver.stops >= 1
 
 
+def test_plain_ctrl_c_returns_only_once_the_stopped_call_has_ended():
+    """A KeyboardInterrupt inside Thread.join() makes CPython mark the running thread as
+    stopped, so the join after stop() returned at once: the caller went on (and the
+    interpreter exited) under a CP-SAT search still running, which ended the process
+    with SIGABRT. run() now waits for the call itself to end."""
+    release, finished = threading.Event(), threading.Event()
+
+    def fn() -> int:
+        release.wait()
+        time.sleep(0.3)  # a stopped search takes a moment to unwind
+        finished.set()
+        return 1
+
+    threading.Timer(0.3, ctrl_c).start()
+    with pytest.raises(KeyboardInterrupt):
+        _interrupt.run(fn, release.set)
+    assert finished.is_set()
+
+
 def test_second_ctrl_c_aborts():
     with pytest.raises(KeyboardInterrupt), _interrupt.graceful(message=False) as seen:
         ctrl_c()
