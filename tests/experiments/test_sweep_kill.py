@@ -111,3 +111,25 @@ def test_sigkill_then_resume_equals_uninterrupted_run(tmp_path, task_rows):
     reference = tmp_path / "reference.sqlite"
     run_sweep(cfg, reference, workers=0, progress=False)
     assert task_rows(db) == task_rows(reference)
+
+
+def test_stopping_the_workers_ends_a_long_task():
+    """Ctrl-C reaching only the sweep process left shutdown(wait=True) waiting for a
+    worker busy in a long task: the sweep hung after "interrupted". _stop_workers
+    terminates the worker, so the task ends unfinished (it is run again on --resume)."""
+    import concurrent.futures as cf
+    import multiprocessing as mp
+
+    import pytest
+
+    from rescon.experiments.sweep import _stop_workers
+
+    ex = cf.ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"))
+    fut = ex.submit(time.sleep, 600)
+    while not fut.running():
+        time.sleep(0.05)
+    time.sleep(0.5)  # the worker process is in the task
+    _stop_workers(ex)
+    ex.shutdown(wait=True, cancel_futures=True)
+    with pytest.raises(cf.process.BrokenProcessPool):
+        fut.result()

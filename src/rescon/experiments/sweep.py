@@ -24,6 +24,7 @@ the robustness report (exponential in ``n`` for the exact engine, see
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import os
 import sys
 import time
@@ -366,6 +367,7 @@ def run_sweep(
                     n_workers = min(n_workers, len(jobs)) if n_workers else 0
                     ex, window = _local_executor(n_workers)
                     window *= 2
+                finished = False
                 try:
                     bar = _progress(len(tasks), already, enabled=progress)
                     try:
@@ -378,9 +380,16 @@ def run_sweep(
                                 bar.set_postfix(errors=errors)
                     finally:
                         bar.close()
+                    finished = True
                 finally:
                     if own and client is None:
-                        ex.shutdown(wait=True, cancel_futures=True)
+                        if not finished:
+                            # Ctrl-C (or a failure) in this process only: a worker busy in
+                            # a long task would hold shutdown(wait=True) until it ends, so
+                            # the sweep hung after "interrupted"; its row is lost either
+                            # way (--resume runs it again)
+                            _stop_workers(ex)
+                        ex.shutdown(wait=finished, cancel_futures=True)
             total_errors = rdb.con.execute(
                 "SELECT COUNT(*) FROM tasks WHERE error IS NOT NULL"
             ).fetchone()[0]
@@ -397,6 +406,20 @@ def run_sweep(
     finally:
         if client is not None:
             client.close()
+
+
+def _stop_workers(ex: cf.Executor) -> None:
+    """Terminate the processes of a ProcessPoolExecutor (Python 3.14 has
+    ``terminate_workers``; before it, only the private process table names them)."""
+    if not isinstance(ex, cf.ProcessPoolExecutor):
+        return
+    stop = getattr(ex, "terminate_workers", None)
+    if stop is not None:
+        stop()
+        return
+    for proc in list((getattr(ex, "_processes", None) or {}).values()):
+        with contextlib.suppress(Exception):
+            proc.terminate()
 
 
 def _run_jobs(
