@@ -416,3 +416,29 @@ def test_capacity_past_64_bits_means_no_limit():
     res = design_coloring(nx.cycle_graph(5), 3, "r=1", capacity=[10**30, 1, 1], seed=0)
     assert res.feasible is True
     assert res.proven_optimal is True
+
+
+def test_a_time_limited_check_the_exact_engine_cannot_finish_goes_to_cpsat(monkeypatch):
+    """An exact check cannot be cut short (about 45 s at n = 30): with a time limit below
+    its cost a design check goes to CP-SAT, which keeps to the limit (a 15 s design at
+    n = 30 ran 142 s); without a limit, or with time for it, it stays exact."""
+    from rescon.design import _engine
+    from rescon.robustness import exact
+    from rescon.robustness.api import verify_certificate
+    from rescon.robustness.results import Certificate
+
+    calls = []
+    # routing only: a stand-in for the exact engine, which would take a minute here
+    monkeypatch.setattr(exact, "exact_check", lambda *a: calls.append(a) or (True, None))
+    g = nx.circulant_graph(30, [1, 2])
+    nx.set_node_attributes(g, {v: v % 3 for v in g}, "color")
+    net = as_network(g)
+    holds, pair, proven = _engine.check(net, Notion.COLORED_RS, 2, 2, time_limit=5.0)
+    assert calls == [] and proven and holds is not None
+    if not holds:
+        cert = Certificate.from_labels(net.label_list(pair[0]), net.label_list(pair[1]))
+        assert verify_certificate(net, cert, Notion.COLORED_RS, 2, 2)
+    assert _engine.check(net, Notion.COLORED_RS, 2, 2) == (True, None, True)
+    small = as_network(nx.circulant_graph(12, [1, 2]))
+    _engine.check(small, Notion.COLORED_RS, 2, 2, time_limit=5.0)
+    assert len(calls) == 2

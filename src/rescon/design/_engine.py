@@ -38,7 +38,7 @@ def check(
     proven : bool
         Whether ``holds`` is proven.
     """
-    if net.n <= exact_limit():
+    if net.n <= exact_limit() and (time_limit is None or exact_seconds(net.n) <= time_limit):
         from rescon.robustness.exact import exact_check
 
         holds, pair = exact_check(net, notion, r, s)
@@ -47,11 +47,32 @@ def check(
         return bool(holds), pair, True
     from rescon.robustness.api import is_robust
 
-    res = is_robust(net, notion, r, s, method="auto", time_limit=time_limit)
+    # within the exact engine's reach but not its time: CP-SAT, which keeps to the limit
+    # (an exact check cannot be cut short: at n = 30 a design with a 15 s limit ran 142 s)
+    method = "auto" if net.n > exact_limit() or not _has_cpsat() else "cpsat"
+    res = is_robust(net, notion, r, s, method=method, time_limit=time_limit)
     if res.certificate is not None:
         pair = (net.indices_of(res.certificate.S1), net.indices_of(res.certificate.S2))
         return False, pair, True
     return res.holds, None, bool(res.proven)
+
+
+#: seconds of one exact check at n = 30 (colored notions, measured 20-45 s); it halves
+#: with each node fewer
+EXACT_SECONDS_AT_30 = 45.0
+
+
+def exact_seconds(n: int) -> float:
+    """A generous estimate of one exact check's seconds on ``n`` nodes."""
+    return EXACT_SECONDS_AT_30 * 2.0 ** (n - 30)
+
+
+def _has_cpsat() -> bool:
+    try:
+        import ortools.sat.python.cp_model  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def remaining(deadline: float | None) -> float | None:

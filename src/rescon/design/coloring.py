@@ -520,7 +520,11 @@ def _cegar(
         if status == "unknown":
             return "unknown", None, False, None, its, None
         its += 1
-        holds, pair, _ = _engine.check(prob.coloring_network(cols), notion, r, s)
+        holds, pair, _ = _engine.check(
+            prob.coloring_network(cols), notion, r, s, time_limit=_engine.remaining(deadline)
+        )
+        if holds is None:  # the check ran out of time: the candidate is not verified
+            return "unknown", None, False, None, its, None
         if holds:
             return "feasible", cols, status == "optimal", bound, its, None
         if pair is None:
@@ -729,13 +733,21 @@ def _cheap_infeasible(
     return None
 
 
+#: seconds the figures of a time-limited result may take past the deadline
+FIGURE_GRACE = 5.0
+
+
 def _figures(
     prob: _Problem, cols: np.ndarray, target: Target | None, deadline: float | None = None
 ) -> dict:
     net = prob.coloring_network(cols)
     fig: dict[str, Any] = {}
+    # the figures of the result get FIGURE_GRACE seconds past the search's deadline:
+    # checks the exact engine cannot finish in that time go to CP-SAT, which keeps to it
+    # (exact figures at n = 30 took a minute or more past a 15 s limit)
+    late = None if deadline is None else max(deadline, time.perf_counter() + FIGURE_GRACE)
     if net.n <= _engine.exact_limit():
-        F, proven = _engine.f_total(net, colored=True)
+        F, proven = _engine.f_total(net, colored=True, deadline=late)
         fig.update({"colored.F_total": F, "colored.F_total_proven": proven})
     else:
         # past the exact engine F_total is not computed here (it would need many
@@ -744,7 +756,7 @@ def _figures(
     if target is not None and not target.maximize:
         notion, r, s = target.params
         # the search's time limit covers this check too, give or take a second
-        left = _engine.remaining(deadline)
+        left = _engine.remaining(late)
         tl = 30.0 if left is None else min(30.0, max(1.0, left))
         holds, _, _ = _engine.check(net, notion, r, s, time_limit=tl)
         fig["target_met"] = holds
@@ -934,7 +946,7 @@ def design_coloring(
                 "time limit reached before a coloring was found or ruled out",
             )
         proven = prob.cost is None or optimal
-        return _result(prob, cols, tgt, True, proven, bound, "exact", t0, its)
+        return _result(prob, cols, tgt, True, proven, bound, "exact", t0, its, deadline=deadline)
     cols, proven, its = _heuristic(prob, notion, r, s, deadline, rng)
     if cols is None:
         return _result(
@@ -1058,7 +1070,9 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
             proven = False
     if prob.cost is not None and method != "exact":
         proven = False  # the local search never minimises the cost
-    return _result(prob, best, tgt, True, proven, bound, method, t0, its, notes=notes)
+    return _result(
+        prob, best, tgt, True, proven, bound, method, t0, its, notes=notes, deadline=deadline
+    )
 
 
 def min_colors(
