@@ -623,15 +623,16 @@ def _read_edgelist(
 
     swap = False  # a reversed header: each row is the edge second -> first
     spaced: tuple[int, str] | None = None  # a tab-separated cell holding a space
+    bodies = []  # (line number, text without its comment) of the lines that hold any
+    for lineno, line in enumerate(text.splitlines(), 1):
+        m = _DIRECTED_MARK.match(line.strip())
+        if m:
+            mark = m.group(1).lower() == "true"
+        body = body_of(line, lineno)
+        if body.strip():
+            bodies.append((lineno, body))
     if csv_style:
-        rows = []
-        for lineno, line in enumerate(text.splitlines(), 1):
-            m = _DIRECTED_MARK.match(line.strip())
-            if m:
-                mark = m.group(1).lower() == "true"
-            body = body_of(line, lineno)
-            if body.strip():
-                rows.append((lineno, next(csv.reader([body]))))
+        rows = [(lineno, next(csv.reader([body]))) for lineno, body in bodies]
         if rows:
             first = tuple(c.strip().lower() for c in rows[0][1][:2])
             # "source,target" is always the header (write_graph puts it above a first edge
@@ -687,14 +688,6 @@ def _read_edgelist(
 
         tokens_iter = csv_tokens()
     else:
-        bodies = []
-        for lineno, line in enumerate(text.splitlines(), 1):
-            m = _DIRECTED_MARK.match(line.strip())
-            if m:
-                mark = m.group(1).lower() == "true"
-            body = body_of(line, lineno)
-            if body.strip():
-                bodies.append((lineno, body))
         # a .tsv whose lines of two columns all separate them by tabs: a cell may hold
         # spaces ("New York<TAB>Boston" was the edge New - York, Boston a weight). Only
         # for .tsv, whose name promises tabs: elsewhere "1 2<TAB>0.5" is an edge 1 - 2
