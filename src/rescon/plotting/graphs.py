@@ -38,7 +38,7 @@ def palette(n: int | None = None) -> tuple[str, ...]:
     Colors are ranked by their labels (numbers numerically, else as strings), so ``C1``,
     ``C2``, ``C3`` get the same fills in every drawing whatever the node order. The first
     ten are fixed; ``n`` above ten adds as many more, all distinct (cycling ten fills
-    drew colors 1 and 11 alike), from evenly spaced hues.
+    drew colors 1 and 11 alike), stepping the hue by the golden ratio.
     """
     if n is None or n <= len(_PALETTE):
         return _PALETTE
