@@ -1,8 +1,9 @@
 """The robustness checks the design code needs, on already-normalised networks.
 
 Thin layer over :mod:`rescon.robustness.exact` (``exact_check``) for graphs the exact engine
-takes, and over :func:`rescon.robustness.api.is_robust` beyond it. Every design algorithm
-goes through :func:`check` so the size dispatch lives in one place.
+takes in the time given, and over :func:`rescon.robustness.api.is_robust` otherwise (CP-SAT
+within the exact engine's size, "auto" beyond it). Every design algorithm goes through
+:func:`check` so the dispatch on size and time lives in one place.
 """
 
 from __future__ import annotations

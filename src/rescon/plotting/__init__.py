@@ -33,11 +33,11 @@ def literal_text(texts) -> None:
 LEGEND_ROWS = 20
 
 
-def legend_layout(entries: int) -> dict:
-    """``ax.legend`` keywords for ``entries`` entries: inside the axes for a few, beside
-    them in columns of :data:`LEGEND_ROWS` for more (a long legend over the lines hid the
-    data and ran past the bottom edge)."""
-    if entries <= 8:
+def legend_layout(entries: int, *, beside: bool = False) -> dict:
+    """``ax.legend`` keywords for ``entries`` entries: inside the axes for a few (unless
+    ``beside``), beside them in columns of :data:`LEGEND_ROWS` for more (a long legend
+    over the lines hid the data and ran past the bottom edge)."""
+    if entries <= 8 and not beside:
         return {"loc": "best"}
     return {
         "loc": "upper left",

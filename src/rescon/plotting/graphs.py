@@ -304,16 +304,9 @@ def draw_network(
             )
         )
     if legend:
-        from rescon.plotting import LEGEND_ROWS, literal_text
+        from rescon.plotting import legend_layout, literal_text
 
-        shown = ax.legend(
-            handles=legend,
-            loc="upper left",
-            bbox_to_anchor=(1.0, 1.0),
-            fontsize=8,
-            frameon=False,
-            ncols=-(-len(legend) // LEGEND_ROWS),  # a tall legend ran off the figure
-        )
+        shown = ax.legend(handles=legend, fontsize=8, **legend_layout(len(legend), beside=True))
         literal_text(shown.get_texts())
     if title:
         ax.set_title(title, fontsize=10)
