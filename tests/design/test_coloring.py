@@ -15,6 +15,7 @@ from rescon.design import design_coloring, min_colors
 from rescon.design.families import erdos_renyi
 from rescon.errors import GraphInputError
 from rescon.network import as_network
+from rescon.robustness.api import is_robust
 from rescon.robustness.notions import Notion
 
 SMALL = [
@@ -442,3 +443,32 @@ def test_a_time_limited_check_the_exact_engine_cannot_finish_goes_to_cpsat(monke
     small = as_network(nx.circulant_graph(12, [1, 2]))
     _engine.check(small, Notion.COLORED_RS, 2, 2, time_limit=5.0)
     assert len(calls) == 2
+
+
+def test_the_colored_r_figure_keeps_to_the_deadline(monkeypatch):
+    """The colored r of an r-target design came from the exact engine whatever the time
+    left (about 45 s at n = 30, past a 15 s limit); with less time than that it goes to
+    CP-SAT, and an unproven figure reads (None, False), not unbounded."""
+    import time
+
+    from rescon.design import _engine
+    from rescon.robustness import exact
+
+    calls = []
+    real = exact.r_figure
+    monkeypatch.setattr(exact, "r_figure", lambda *a, **k: calls.append(a) or real(*a, **k))
+    g = nx.circulant_graph(30, [1, 2])
+    nx.set_node_attributes(g, {v: v % 3 for v in g}, "color")
+    net = as_network(g)
+    r, proven = _engine.colored_r(net, deadline=time.perf_counter() + 5.0)
+    assert calls == []
+    assert (r, proven) == (None, False) or (proven and r is not None and r >= 1)
+    if proven:
+        assert is_robust(net, "colored_r", r, method="cpsat").holds
+        assert not is_robust(net, "colored_r", r + 1, method="cpsat").holds
+    small = as_network(nx.circulant_graph(12, [1, 2]))
+    assert _engine.colored_r(small, deadline=time.perf_counter() + 5.0) == (
+        real(small, colored=True).value,
+        True,
+    )
+    assert len(calls) == 1

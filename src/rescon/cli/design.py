@@ -45,7 +45,8 @@ note: here --colors is the NUMBER of colors k; the input graph's own colors are 
 JSON: "coloring" is a list of [node, color] pairs (labels as in the file); "figures" holds
 "colored.F_total" (null = unbounded when "colored.F_total_proven" is true, else not
 computed: past the exact engine's size), "target_met", "colors_used", "largest_class" (and
-"cost"; for r=R and F_local=F targets "colored.r" and "colored.F_local"); "bound" is the proven upper bound on F_total for max:F_total (with --cost and any other target: the proven lower bound on the cost); "seed" is the seed
+"cost"; for r=R and F_local=F targets "colored.r" and "colored.F_local", null = unbounded
+when "colored.r_proven" is true, else not proven within the time limit); "bound" is the proven upper bound on F_total for max:F_total (with --cost and any other target: the proven lower bound on the cost); "seed" is the seed
 used (drawn when --seed is absent).
 
 exit codes: 0 found (written to --out), 1 proven infeasible or undecided (an unverified
@@ -226,11 +227,12 @@ def run(args) -> int:
             )
             if "colored.r" in res.figures:
                 r_val, fl = res.figures["colored.r"], res.figures["colored.F_local"]
-                print(
-                    "  colored r: unbounded (mono-chromatic robust)"
-                    if r_val is None
-                    else f"  colored r: {r_val}   colored F_local: {fl}"
-                )
+                if not res.figures.get("colored.r_proven", True):
+                    print("  colored r: not proven within the time limit")
+                elif r_val is None:
+                    print("  colored r: unbounded (mono-chromatic robust)")
+                else:
+                    print(f"  colored r: {r_val}   colored F_local: {fl}")
             if "cost" in res.figures:
                 print(f"  cost: {res.figures['cost']}")
             if args.out:

@@ -15,7 +15,7 @@ import numpy as np
 from rescon.network import Network
 from rescon.robustness.notions import Notion
 
-__all__ = ["check", "exact_limit", "f_total", "remaining"]
+__all__ = ["check", "colored_r", "exact_limit", "f_total", "remaining"]
 
 
 def exact_limit() -> int:
@@ -74,6 +74,25 @@ def _has_cpsat() -> bool:
     except ImportError:
         return False
     return True
+
+
+def colored_r(net: Network, *, deadline: float | None = None) -> tuple[int | None, bool]:
+    """Max r with coloring: ``(value, proven)``, ``None`` = unbounded when proven.
+
+    Exact when the engine can finish before ``deadline`` (an exact figure cannot be cut
+    short: about 45 s at n = 30), else CP-SAT with the time left; unproven then means
+    ``(None, False)``, never a bound passed off as the value.
+    """
+    left = remaining(deadline)
+    if net.n <= exact_limit() and (left is None or exact_seconds(net.n) <= left):
+        from rescon.robustness import exact
+
+        return exact.r_figure(net, colored=True).value, True
+    from rescon.robustness.api import max_r
+
+    method = "auto" if net.n > exact_limit() or not _has_cpsat() else "cpsat"
+    fig = max_r(net, colored=True, method=method, time_limit=left)
+    return (fig.value, True) if fig.proven else (None, False)
 
 
 def remaining(deadline: float | None) -> float | None:

@@ -72,7 +72,8 @@ class ColoringResult:
         it is false; -1 = not even F = 0), ``"target_met"``, ``"largest_class"``, ``"colors_used"``,
         ``"cost"`` when costs were given; for an ``r=R`` (or ``F_local=F``) target up to the
         exact engine's size also ``"colored.r"`` and ``"colored.F_local"`` (``None`` =
-        unbounded, i.e. mono-chromatic robust).
+        unbounded, i.e. mono-chromatic robust, when ``"colored.r_proven"`` is true; not
+        proven within the time limit when it is false).
     feasible : bool or None
         True: a coloring meeting the target was found and verified; False: proven that none
         exists (``reason`` says why, ``certificate`` may hold a pair violated under every
@@ -762,11 +763,10 @@ def _figures(
         fig["target_met"] = holds
         if target.kind == "r" and net.n <= _engine.exact_limit():
             # an r (or F_local) target: say what r the coloring reaches, not only F_total
-            from rescon.robustness import exact
-
-            r_fig = exact.r_figure(net, colored=True)
-            fig["colored.r"] = r_fig.value  # None = unbounded (mono-chromatic robust)
-            fig["colored.F_local"] = None if r_fig.value is None else (r_fig.value - 1) // 2
+            r_col, proven = _engine.colored_r(net, deadline=late)
+            fig["colored.r"] = r_col  # None = unbounded (mono-chromatic robust) when proven
+            fig["colored.F_local"] = None if r_col is None else (r_col - 1) // 2
+            fig["colored.r_proven"] = proven
     fig["colors_used"] = int(len(np.unique(cols)))
     fig["largest_class"] = int(np.bincount(cols).max())
     if prob.cost is not None:
