@@ -472,3 +472,41 @@ def test_the_colored_r_figure_keeps_to_the_deadline(monkeypatch):
         True,
     )
     assert len(calls) == 1
+
+
+#: (seed, r) of dense G(n, p) draws (n, p as in _dense) that are not classic r-robust, so
+#: the color clause decides the answer: at r <= 3 three outside colors already mean r
+#: outside neighbours and "r-robust with coloring" is classic r-robustness. Found by a
+#: search over seeds; the first three have a 3-coloring reaching r, the others none.
+COLOR_DECIDES = [(29, 4), (39, 4), (50, 4), (1, 4), (13, 5), (18, 5)]
+
+
+def _dense(seed: int) -> nx.Graph:
+    rng = np.random.default_rng(seed)
+    n, p = int(rng.integers(5, 8)), float(rng.uniform(0.55, 0.95))
+    return nx.gnp_random_graph(n, p, seed=seed)
+
+
+@pytest.mark.parametrize(("seed", "r"), COLOR_DECIDES)
+def test_r_targets_where_the_colors_decide_agree_with_exhaustive(seed, r):
+    """r = 4, 5 targets, where colors change the answer: a found coloring meets the target
+    by the brute force, and "infeasible" means no 3-coloring does (exhaustive)."""
+    net = as_network(_dense(seed))
+    assert not brute_holds(net, Notion.CLASSIC_R, r)  # else the colors play no part
+    res = design_coloring(net, 3, f"r={r}", seed=0)
+    assert res.proven_optimal
+    assert bool(res.feasible) == any_coloring_meets(net, 3, Notion.COLORED_R, r, 1)
+    if res.feasible:
+        assert brute_holds(res.network, Notion.COLORED_R, r)
+        assert res.figures["colored.r"] >= r
+
+
+def test_fig3c_reaches_colored_r5_with_three_colors():
+    """Fig. 3(c) is 5-robust with its own 3-coloring (paper); the design finds one too."""
+    from rescon.experiments.paper_graphs import load_paper_graph
+
+    g = load_paper_graph("fig3c", colored=False)
+    assert not brute_holds(g, Notion.CLASSIC_R, 5)
+    res = design_coloring(g, 3, "r=5", seed=0)
+    assert res.feasible is True and res.proven_optimal
+    assert brute_holds(res.network, Notion.COLORED_R, 5)
