@@ -7,6 +7,8 @@ notion, every derived figure, and every certificate re-checked by the brute forc
 from __future__ import annotations
 
 import networkx as nx
+import numpy as np
+import pytest
 from brute3n import (
     NOTIONS,
     BruteGraph,
@@ -174,3 +176,28 @@ def test_brute_force_itself_on_hand_cases():
     assert not holds and len(pair[0]) + len(pair[1]) >= 2
     bg = BruteGraph(nx.path_graph(2))
     assert brute_check(bg, "classic_r", 1)[0] and not brute_check(bg, "classic_r", 2)[0]
+
+
+def _dense_colored(seed: int) -> nx.Graph:
+    rng = np.random.default_rng(seed)
+    n, p, k = int(rng.integers(6, 9)), float(rng.uniform(0.5, 0.95)), int(rng.integers(3, 6))
+    G = nx.gnp_random_graph(n, p, seed=seed, directed=bool(seed % 2))
+    nx.set_node_attributes(G, {v: int(rng.integers(0, k)) for v in G}, "color")
+    return G
+
+
+@pytest.mark.parametrize("seed", [15, 16, 82, 159])
+def test_report_colored_r_where_it_differs_from_classic_r(seed):
+    """Dense graphs with 3-5 colors whose colored r is finite and above the classic r
+    (seeds found by search; 82 and 159 also differ in F_local): the random draws above
+    almost never give one, so a report passing the classic r off as the colored one went
+    unseen there."""
+    G = _dense_colored(seed)
+    bg = BruteGraph(G)
+    want = brute_figures(bg)
+    assert want["colored_r"] is not None and want["colored_r"] > want["classic_r"]
+    rep = robustness_report(G, method="exact")
+    got = {name: getattr(rep, name).value for name in FIGURES}
+    got["monochromatic_robust"] = rep.monochromatic_robust
+    assert got == want
+    _assert_figure_certificates(bg, rep)
