@@ -6,14 +6,13 @@ import itertools
 
 import networkx as nx
 import numpy as np
-from brute3n import BruteGraph, brute_one_color_classic
+from brute3n import BruteGraph, brute_check, brute_one_color_classic
 from graph_strategies import colored_graphs
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rescon.consensus import CallableAttack, simulate, worst_case_attack
 from rescon.consensus.batch import draw_adversaries
-from rescon.consensus.worst_case import valid_nodes
 from rescon.network import as_network
 from rescon.robustness.api import is_robust
 
@@ -153,49 +152,37 @@ def test_theorem_1a_both_directions(G, F, seed):
         assert res.final_spread >= wc.b - wc.a
 
 
-def brute_violating_pair(net, F, colored):
-    """First pair (S1, S2) violating (F+1,F+1)-robustness (with coloring), by brute force."""
-    n = net.n
-    r = F + 1
-    for assign in itertools.product((0, 1, 2), repeat=n):
-        S1 = {i for i in range(n) if assign[i] == 1}
-        S2 = {i for i in range(n) if assign[i] == 2}
-        if not S1 or not S2:
-            continue
-        X1 = valid_nodes(net, S1, r, colored)
-        X2 = valid_nodes(net, S2, r, colored)
-        if len(X1) == len(S1) or len(X2) == len(S2):
-            continue
-        X = X1 + X2
-        if colored and len({int(net.colors[v]) for v in X}) >= 2:
-            continue
-        if len(X) < r:
-            return sorted(S1), sorted(S2)
-    return None
-
-
 def test_worst_case_from_brute_force_pairs_blocks_both_algorithms():
     """The certificate attack built from a brute-force pair keeps RCP-C (colored pair) and
-    W-MSR (classic pair) apart: S1 stays at a and S2 at b (Theorem 1a necessity)."""
+    W-MSR (classic pair) apart: S1 stays at a and S2 at b (Theorem 1a necessity). F = 2
+    too, where a node can count by its outside colors alone (d = 2 < r = 3, two colors):
+    an attack that missed such a node would let the sets meet."""
     rng = np.random.default_rng(11)
-    found = 0
+    found = by_colors = 0
     for trial in range(40):
-        G = nx.gnp_random_graph(7, 0.55, seed=trial)
+        G = nx.gnp_random_graph(7, 0.55 if trial % 2 else 0.7, seed=trial)
         nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
-        net = as_network(G)
-        for alg, colored in (("rcpc", True), ("wmsr", False)):
-            pair = brute_violating_pair(net, 1, colored)
-            if pair is None:
-                continue
-            found += 1
-            wc = worst_case_attack(G, 1, algorithm=alg, certificate=pair)
-            res = wc.simulate(G, steps=200)
-            assert not res.agreement and res.safety_held
-            T = res.trajectories
-            normal1 = [i for i in pair[0] if i not in wc.adversaries]
-            normal2 = [i for i in pair[1] if i not in wc.adversaries]
-            assert (T[:, normal1] == wc.a).all() and (T[:, normal2] == wc.b).all()
-    assert found >= 10
+        bg = BruteGraph(G)
+        for F in (1, 2):
+            for alg, notion in (("rcpc", "colored_rs"), ("wmsr", "classic_rs")):
+                holds, pair = brute_check(bg, notion, F + 1, F + 1)
+                if holds:
+                    continue
+                found += 1
+                masks = [bg.mask(S) for S in pair]
+                colored_only = [
+                    bg.counting(m, "colored_rs", F + 1) & ~bg.counting(m, "classic_rs", F + 1)
+                    for m in masks
+                ]
+                by_colors += notion == "colored_rs" and any(colored_only)
+                wc = worst_case_attack(G, F, algorithm=alg, certificate=[sorted(S) for S in pair])
+                res = wc.simulate(G, steps=200)
+                assert not res.agreement and res.safety_held
+                T = res.trajectories
+                normal1 = [i for i in sorted(pair[0]) if i not in wc.adversaries]
+                normal2 = [i for i in sorted(pair[1]) if i not in wc.adversaries]
+                assert (T[:, normal1] == wc.a).all() and (T[:, normal2] == wc.b).all()
+    assert found >= 20 and by_colors >= 3, (found, by_colors)
 
 
 def test_wmsr_worst_case_uses_one_color_whenever_a_one_color_pair_exists():
@@ -208,11 +195,11 @@ def test_wmsr_worst_case_uses_one_color_whenever_a_one_color_pair_exists():
         G = nx.gnp_random_graph(7, 0.6, seed=100 + trial)
         nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
         F = 1 + trial % 2
-        net = as_network(G)
-        brute = brute_one_color_classic(BruteGraph(G), F + 1, F + 1)
+        bg = BruteGraph(G)
+        brute = brute_one_color_classic(bg, F + 1, F + 1)
         wc = worst_case_attack(G, F, algorithm="wmsr")
         if wc is None:
-            assert brute_violating_pair(net, F, False) is None
+            assert brute_check(bg, "classic_rs", F + 1, F + 1)[0]
             continue
         assert wc.one_color == (brute is not None)
         if wc.one_color:
