@@ -10,6 +10,7 @@ import networkx as nx
 import numpy as np
 import pytest
 
+import rescon
 from rescon.consensus import (
     CallableAttack,
     Constant,
@@ -452,3 +453,16 @@ def test_an_attack_cannot_write_the_states_it_reads(adaptive):
     Vandal.adaptive = adaptive
     with pytest.raises(ValueError, match="read-only"):
         simulate(K5, F=1, adversaries=[0], attack=Vandal(), steps=3, seed=0)
+
+
+def test_f_local_counts_only_what_normal_nodes_hear():
+    """Adversaries that hear each other are no breach of F-local: the bound is on the
+    in-neighbours of each *normal* node. A triangle of adversaries, each heard by one
+    normal node, is a valid 1-local set; a normal node hearing two is not."""
+    G = nx.Graph([(0, 1), (1, 2), (2, 0), (0, 3), (1, 4), (2, 5), (3, 4), (4, 5), (5, 3)])
+    nx.set_node_attributes(G, 0, "color")
+    res = rescon.simulate(G, F=1, model="local", adversaries=[0, 1, 2], steps=5)
+    assert res.steps == 5 and res.model == "local"
+    G.add_edge(1, 3)
+    with pytest.raises(ThreatModelError, match=r"node 3 has 2"):
+        rescon.simulate(G, F=1, model="local", adversaries=[0, 1, 2], steps=5)

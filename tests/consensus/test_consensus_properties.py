@@ -6,6 +6,7 @@ import itertools
 
 import networkx as nx
 import numpy as np
+import pytest
 from brute3n import BruteGraph, brute_check, brute_one_color_classic
 from graph_strategies import colored_graphs
 from hypothesis import given, settings
@@ -222,27 +223,31 @@ def test_rcpc_tolerates_what_wmsr_cannot_on_a_colored_graph():
     assert r == (0.0 + 0.8) / 2  # only the group holding the max (color A) is dropped
 
 
-def test_theorem_1b_local_model_agreement():
+@pytest.mark.parametrize(("F", "n_range"), [(1, (5, 9)), (2, (8, 12))])
+def test_theorem_1b_local_model_agreement(F, n_range):
     """Theorem 1b: on graphs the engine proves (2F+1)-robust with coloring, RCP-C reaches
-    agreement under F-local malicious adversaries (maximal one-color sets, several attacks)."""
+    agreement under F-local malicious adversaries (maximal one-color sets, several attacks).
+    At F = 2 only graphs that are not classic 5-robust count, so the colors carry the
+    hypothesis (at F = 1 colored 3-robustness is classic 3-robustness)."""
+    r = 2 * F + 1
     rng = np.random.default_rng(21)
     checked = 0
     for trial in range(200):
         if checked >= 8:
             break
-        n = int(rng.integers(5, 9))
+        n = int(rng.integers(*n_range))
         G = nx.gnp_random_graph(n, 0.8, seed=trial)
         nx.set_node_attributes(G, {v: int(rng.integers(3)) for v in G}, "color")
-        check = is_robust(G, "colored_r", 3)
-        if not check.holds:
+        check = is_robust(G, "colored_r", r)
+        if not check.holds or (F > 1 and is_robust(G, "classic_r", r).holds):
             continue
         checked += 1
         net = as_network(G)
         for attack in ("extremes", "random:low=-50,high=50", "nonfinite:value=mixed"):
-            adv = [net.labels[int(i)] for i in draw_adversaries(net, 1, "local", rng)]
+            adv = [net.labels[int(i)] for i in draw_adversaries(net, F, "local", rng)]
             res = simulate(
                 G,
-                F=1,
+                F=F,
                 model="local",
                 adversaries=adv,
                 attack=attack,
