@@ -65,12 +65,14 @@ def test_growth_errors():
         grow_classic_rs(2, 2, 4, start=start)
 
 
+@pytest.mark.parametrize("r", [3, 5])
 @pytest.mark.parametrize("rule", ["i", "iii", "mixed"])
-def test_r_colored_growth(rule):
+def test_r_colored_growth(rule, r):
     """r nodes of any color or three distinct colors keep r-robustness with coloring
-    (statement after Theorem 2), engine-checked over seeds."""
+    (statement after Theorem 2), engine-checked over seeds; at r = 3 rule (iii) is no
+    different from three nodes of any colors, at r = 5 it is."""
     for seed in range(6):
-        c = grow_r_colored(3, 15, rule=rule, seed=seed)
+        c = grow_r_colored(r, 15, rule=rule, seed=seed)
         assert c.verify() is True
 
 
