@@ -137,6 +137,19 @@ def test_theorem5_counterexample_k2222():
     assert any("counterexample" in n for n in c.notes)
 
 
+def test_the_13_node_counterexample_refutes_only_any_proper_coloring():
+    """The second Theorem 5 counterexample: its proper 5-coloring is not mono-chromatic
+    robust, yet another 5-coloring is (as the README and reproduce docstring now say), so
+    it does not refute "at most the chromatic number of colors"."""
+    from rescon.design import design_coloring
+    from rescon.experiments.reproduce import theorem5_counterexamples
+
+    g = theorem5_counterexamples()["circulant8_k5"]
+    assert not brute_holds(g, Notion.MONO)
+    res = design_coloring(g, 5, "mono", seed=0)
+    assert res.feasible is True and brute_holds(res.network, Notion.MONO)
+
+
 def test_theorem5_conditions_reported():
     """A cycle is not 3-robust (certificate given); the octahedron has no triangle in a
     vertex neighbourhood (the vertex is named); K7 gets 7 colors and is mono robust."""

@@ -1260,8 +1260,10 @@ def theorem5_counterexamples() -> dict[str, Network]:
       number" fails too.
     * ``"circulant8_k5"`` -- the same plus a K5 with five distinct colors, each circulant node
       of colors 0/1 joined to the K5 nodes of colors 2 and 3 and vice versa (13 nodes,
-      chromatic number 5, a proper 5-coloring): not mono-chromatic robust, so even five or
-      more colors and chromatic number 5 do not rescue the statement.
+      chromatic number 5, a proper 5-coloring): not mono-chromatic robust, so five colors
+      do not rescue "any proper coloring". It does not refute the bound: another 5-coloring
+      of it is mono-chromatic robust (``design_coloring(g, 5, "mono")`` finds one); the
+      first graph refutes both readings.
     """
     c8 = nx.circulant_graph(8, [1, 2, 3])
     col = {v: v % 4 for v in c8}
