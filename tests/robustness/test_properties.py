@@ -49,13 +49,14 @@ def test_at_most_four_colors_never_monochromatic_robust(G):
 
 @settings(max_examples=300, **SETTINGS)
 @given(
-    G=colored_graphs(max_nodes=9),
+    G=colored_graphs(min_nodes=4, max_nodes=9),
     notion=st.sampled_from(["classic_rs", "colored_rs"]),
-    r=st.integers(1, 6),
-    s=st.integers(1, 6),
+    r=st.integers(1, 4),
+    s=st.integers(1, 4),
 )
 def test_monotone_in_r_and_s(G, notion, r, s):
-    """Robust at (r, s) implies robust at (r-1, s) and (r, s-1) (SPEC §2)."""
+    """Robust at (r, s) implies robust at (r-1, s) and (r, s-1) (SPEC §2). Small r and s on
+    four or more nodes, so that the premise holds often enough to matter."""
     if is_robust(G, notion, r, s).holds:
         if r > 1:
             assert is_robust(G, notion, r - 1, s).holds
@@ -65,9 +66,9 @@ def test_monotone_in_r_and_s(G, notion, r, s):
 
 @settings(max_examples=200, **SETTINGS)
 @given(
-    G=colored_graphs(max_nodes=9),
+    G=colored_graphs(min_nodes=4, max_nodes=9),
     notion=st.sampled_from(["classic_r", "colored_r"]),
-    r=st.integers(2, 8),
+    r=st.integers(2, 5),
 )
 def test_monotone_in_r(G, notion, r):
     """r-robust implies (r-1)-robust, classic and with coloring."""
@@ -76,7 +77,7 @@ def test_monotone_in_r(G, notion, r):
 
 
 @settings(max_examples=200, **SETTINGS)
-@given(G=colored_graphs(max_nodes=9), r=st.integers(1, 6), s=st.integers(1, 6))
+@given(G=colored_graphs(min_nodes=4, max_nodes=9), r=st.integers(1, 4), s=st.integers(1, 4))
 def test_coloring_only_helps(G, r, s):
     """Valid sets only grow with coloring, so classic robustness implies the colored one
     (Definitions 4, 5 extend the classic clauses)."""
