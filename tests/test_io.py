@@ -1516,9 +1516,11 @@ def test_unhashable_json_ids_and_graphml_all_defaults(tmp_path):
     assert read_graph(g).coloring() == {"a": "blue", "b": "red"}
 
 
-def test_color_alignment_is_for_csv_cells_only(tmp_path):
+def test_color_alignment_of_csv_cells_and_json_colors(tmp_path):
     """A CSV cell '2' becomes the graph's numeric color 2.0; a JSON colors file's string
-    "2" keeps its type (JSON colors keep their type)."""
+    "2" keeps its type there, as it does not print as 2.0; but a JSON "0" on a graph with
+    the int color 0 is that color, not a fourth one printing alike (it made simulate say
+    "'0' has color '0' but '3' has color 0")."""
     G = nx.Graph([("a", "b"), ("b", "c")])
     nx.set_node_attributes(G, {"a": 1.0, "b": 2.0, "c": 2.0}, "color")
     path = tmp_path / "f.graphml"
@@ -1527,6 +1529,15 @@ def test_color_alignment_is_for_csv_cells_only(tmp_path):
     assert read_graph(path, colors=tmp_path / "c.csv").coloring()["a"] == 2.0
     (tmp_path / "c.json").write_text('{"a": "2"}')
     assert read_graph(path, colors=tmp_path / "c.json").coloring()["a"] == "2"
+    C = nx.circulant_graph(9, [1, 2, 3])
+    nx.set_node_attributes(C, {v: v % 3 for v in C}, "color")
+    nx.write_graphml(C, tmp_path / "c9.graphml")
+    (tmp_path / "one.json").write_text('{"0": "0", "1": 7, "2": "x"}')
+    net = read_graph(tmp_path / "c9.graphml", colors=tmp_path / "one.json")
+    col = net.coloring()  # GraphML ids are text
+    assert col["0"] == 0 and type(col["0"]) is int and col["3"] == 0
+    assert col["1"] == 7 and col["2"] == "x"
+    assert net.n_colors == 5  # 0, 1, 2 of the graph, then 7 and "x"
 
 
 def test_colors_file_keys_several_labels_print_as_are_ambiguous(tmp_path):

@@ -55,7 +55,8 @@ key that is not a node label as such is matched against ``str(label)`` (an int G
 id ``3`` is found by the key ``"3"``; a key that several labels print as, such as the int 1
 and the string "1", is an error); a key matching no node is an error naming the node and
 the file. A CSV color is text, so where the graph's own colors are numbers a CSV cell
-``2`` is the graph's color ``2`` (or ``2.0``); JSON colors keep their type. A GraphML
+``2`` is the graph's color ``2`` (or ``2.0``); a JSON color keeps its type unless it prints
+as exactly one of the graph's colors (``"2"`` for the color ``2``), which it then is. A GraphML
 ``<key>`` default colors the nodes without their own ``<data>`` (an empty ``<data/>`` of a
 numeric or boolean key counts as none). A graph without any color is a one-color network.
 
@@ -801,7 +802,9 @@ def read_colors(path: str | os.PathLike, *, nodes: Iterable[Hashable] | None = N
     -------
     dict
         ``node -> color`` with string keys (JSON object keys, CSV cells); CSV colors are
-        strings, JSON colors keep their type (lists become tuples).
+        strings, JSON colors keep their type (lists become tuples). :func:`read_graph`
+        then matches a color to the graph's own color that prints the same (CSV ``1`` or
+        JSON ``"1"`` is the graph's color ``1``).
 
     Raises
     ------
@@ -937,7 +940,7 @@ class LabelMatcher:
 def _align_color_types(g, mapping: dict, color_attr: str) -> dict:
     """A CSV colors file's text ``"1"`` is the graph's own color ``1`` (or ``1.0``) when the
     graph already uses it: a CSV cell is always text, and without this a partial override
-    would turn one color into two. (JSON colors keep their type.)"""
+    would turn one color into two. (JSON colors: :func:`_align_json_color_types`.)"""
     own: dict[str, Any] = {}
     numeric: dict[float, Any] = {}
     for _, data in g.nodes(data=True):
@@ -959,6 +962,29 @@ def _align_color_types(g, mapping: dict, color_attr: str) -> dict:
             return c
 
     return mapping if not own else {v: same(c) for v, c in mapping.items()}
+
+
+def _align_json_color_types(g, mapping: dict, color_attr: str) -> dict:
+    """A JSON colors file's ``"0"`` is the graph's own color ``0`` (and ``0`` its ``"0"``)
+    when that text names exactly one of the graph's colors: two colors that print alike
+    (``'0'`` and ``0``) are never what a partial override means, and they read as a
+    contradiction in every later message. Colors whose text the graph does not use keep
+    their JSON type."""
+    by_text: dict[str, Any] = {}
+    clash: set[str] = set()
+    for _, data in g.nodes(data=True):
+        c = data.get(color_attr)
+        if c is None:
+            continue
+        t = str(c)
+        if t in by_text and (type(by_text[t]) is not type(c) or by_text[t] != c):
+            clash.add(t)
+        by_text.setdefault(t, c)
+    for t in clash:
+        del by_text[t]
+    if not by_text:
+        return mapping
+    return {v: by_text.get(str(c), c) for v, c in mapping.items()}
 
 
 def _match_colors(graph, colors: Mapping, source: str) -> dict:
@@ -1076,8 +1102,9 @@ def read_graph(
             raw, is_csv = _read_colors(colors, g.nodes)
             csource = f"colors file {str(colors)!r}"
         mapping = _match_colors(g, raw, csource)
-        if not isinstance(colors, Mapping) and is_csv and color_attr is not None:
-            mapping = _align_color_types(g, mapping, color_attr)
+        if not isinstance(colors, Mapping) and color_attr is not None:
+            align = _align_color_types if is_csv else _align_json_color_types
+            mapping = align(g, mapping, color_attr)
         source = f"{p} (colors from {csource})" if csource != "colors" else source
     try:
         net = as_network(g, color_attr=color_attr, colors=mapping)
