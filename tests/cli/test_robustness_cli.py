@@ -696,3 +696,15 @@ def test_figure_plot_marks_its_pair(tmp_path, capsys, drawn):
     assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
     assert drawn["certificate"].to_dict() == json.loads(out)["certificate"]
     assert drawn["title"] == "example.graphml: colored F_total = 3"
+
+
+def test_plot_without_matplotlib_fails_before_the_check(capsys, tmp_path, monkeypatch):
+    # the check ran (a solve, maybe long), printed its verdict, and then exited 2
+    import sys
+
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    plot = tmp_path / "z.png"
+    code, out, err = run_cli(capsys, EXAMPLE, "--check", "mono", "--plot", plot)
+    assert code == 2 and out == ""
+    assert "optional dependency 'matplotlib' is missing" in err and err.count("\n") == 1
+    assert not plot.exists()

@@ -260,3 +260,16 @@ def test_thm4_sharp_without_five_colors_makes_the_claim_fail(tmp_path, monkeypat
     report = rp.reproduce(tmp_path, quick=True, progress=False, only=["thm4-sharp"])
     c = report["thm4-sharp"]
     assert not c.holds and not c.ok and not report.ok
+
+
+def test_reproduce_without_matplotlib_fails_before_writing(tmp_path, capsys, monkeypatch):
+    """Every step draws figures: without the plot extra the run stops at once, not after
+    making folders and running a step."""
+    import sys
+
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    out = tmp_path / "out"
+    code = main(["reproduce", "--quick", "--quiet", "--only", "fig3a", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "optional dependency 'matplotlib' is missing" in err
+    assert not out.exists()

@@ -124,6 +124,10 @@ def _validate(args) -> str | None:
 
         check_distinct_paths({"FILE": args.file, "--colors": args.colors}, {"--plot": args.plot})
         check_figure_path(args.plot, "--plot")
+        from rescon.errors import require
+
+        # before the check, which may be a long solve whose verdict then exits 2
+        require("matplotlib", "plot")
     for name in ("r", "s"):
         val = getattr(args, name)
         if val is not None and val < 1:

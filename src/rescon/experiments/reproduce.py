@@ -52,7 +52,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from rescon.errors import GraphInputError
+from rescon.errors import GraphInputError, require
 from rescon.experiments.claim_keys import CLAIM_KEYS
 from rescon.experiments.paper_graphs import (
     FIG6_LOCAL,
@@ -1467,6 +1467,8 @@ def reproduce(
     for p in (out, *out.parents):
         if p.exists() and not p.is_dir():
             raise GraphInputError(f"output directory {str(out)!r}: {str(p)!r} is a file")
+    # every step draws figures: without the plot extra, fail before the first folder
+    require("matplotlib", "plot")
     (out / "figures").mkdir(parents=True, exist_ok=True)
     (out / "graphs").mkdir(parents=True, exist_ok=True)
     previous = _previous_outputs(out)
