@@ -206,6 +206,15 @@ def test_init_file_naming_a_node_twice_is_refused(capsys, graph_file, tmp_path):
     assert code == 0 and json.loads(out)["simulated"]
 
 
+def test_init_file_with_a_utf8_bom_is_read(capsys, graph_file, tmp_path):
+    # every other JSON input (colors, --fixed, graphs) accepted a BOM; --init refused it
+    init = tmp_path / "init.json"
+    init.write_bytes(b'\xef\xbb\xbf{"n0": 5.0}')
+    code, out, err = run_cli(capsys, graph_file, "--F", 1, "--init", init, "--steps", 1, "--json")
+    assert code == 0, err
+    assert json.loads(out)["simulated"]
+
+
 def test_allow_any_adversaries_flag(capsys, graph_file):
     """--allow-any-adversaries runs a set of two colors."""
     code, out, _ = run_cli(

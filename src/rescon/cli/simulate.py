@@ -202,7 +202,7 @@ def _read_init(path: str, match) -> dict:
     from rescon.errors import GraphInputError, refuse_deep_nesting
 
     try:
-        with open(path, encoding="utf-8") as fh, refuse_deep_nesting(f"--init {path}"):
+        with open(path, encoding="utf-8-sig") as fh, refuse_deep_nesting(f"--init {path}"):
             data = json.load(fh, object_pairs_hook=json_keys_once(f"--init {path}", "values"))
     except json.JSONDecodeError as exc:
         raise GraphInputError(
