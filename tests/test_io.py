@@ -13,7 +13,14 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rescon.errors import GraphInputError
-from rescon.io import FORMATS, read_colors, read_graph, write_colors, write_graph
+from rescon.io import (
+    FORMATS,
+    check_labels_writable,
+    read_colors,
+    read_graph,
+    write_colors,
+    write_graph,
+)
 from rescon.network import as_network
 
 GRAPHML_NS = 'xmlns="http://graphml.graphdrawing.org/xmlns"'
@@ -997,6 +1004,22 @@ def test_tsv_cells_may_hold_spaces(tmp_path):
     write_graph(nx.path_graph(3), tmp_path / "w.tsv")
     assert "0\t1" in (tmp_path / "w.tsv").read_text()
     assert read_graph(tmp_path / "w.tsv").n_edges == 2
+
+
+def test_tsv_labels_with_spaces_are_written_and_read_back(tmp_path):
+    """What a .tsv reads it also writes: labels with inner spaces (an isolated one too,
+    whose line gets a trailing tab so that the file stays split at tabs); a tab inside a
+    label, or a .txt label with a space, is still refused."""
+    g = nx.Graph([("node 1", "node 2"), ("node 2", "node 3")])
+    g.add_nodes_from(["lone one", "x"])
+    write_graph(g, tmp_path / "s.tsv")
+    net = read_graph(tmp_path / "s.tsv")
+    assert set(net.labels) == set(g.nodes) and net.n_edges == 2
+    check_labels_writable(g.nodes, tmp_path / "t.tsv")
+    with pytest.raises(GraphInputError, match=r"'a\\tb' cannot be written"):
+        write_graph(nx.Graph([("a\tb", "c")]), tmp_path / "t.tsv")
+    with pytest.raises(GraphInputError, match="'node 1' cannot be written"):
+        check_labels_writable(g.nodes, tmp_path / "s.txt")
 
 
 def test_csv_edgelist_first_edge_named_like_a_header_survives(tmp_path):

@@ -1262,16 +1262,26 @@ def _is_special(path: Path, real: Path) -> bool:
     )
 
 
+def _tab_separated(path: Path, sep: str) -> bool:
+    """A whitespace edge list named .tsv: written with tabs, and read back split at them
+    (see :func:`_read_edgelist`), so its labels may hold inner spaces."""
+    return sep == " " and path.suffix.lower() == ".tsv"
+
+
 def _edgelist_token(label: Any, path: Path, sep: str) -> str:
     s = str(label)
     # a CSV cell may hold commas and quotes (csv.writer quotes it), but the reader splits
-    # lines first and strips each cell
-    bad = any(c.isspace() for c in s) if sep == " " else unstable_text(s)
+    # lines first and strips each cell; a .tsv cell may hold spaces, not tabs
+    if _tab_separated(path, sep):
+        bad = "\t" in s or unstable_text(s)
+    else:
+        bad = any(c.isspace() for c in s) if sep == " " else unstable_text(s)
     # a leading '%' would make the line a comment when read back
     if (not s) or "#" in s or s.startswith("%") or bad:
+        where = "a tab or outer whitespace" if _tab_separated(path, sep) else "whitespace"
         raise GraphInputError(
             f"{path}: node label {label!r} cannot be written to an edge list "
-            "(empty, starts with '%', or contains '#' or whitespace); use GraphML or JSON"
+            f"(empty, starts with '%', or contains '#' or {where}); use GraphML or JSON"
         )
     return s
 
@@ -1389,8 +1399,9 @@ def graph_payload(
         # CSV cells quoted where needed: "Paris, FR" was written bare and read back as
         # the two nodes Paris and FR
         writer = csv.writer(buf, lineterminator="\n") if sep == "," else None
-        # a .tsv gets the tabs its name promises (labels hold no whitespace either way)
-        gap = "\t" if p.suffix.lower() == ".tsv" and sep == " " else " "
+        # a .tsv gets the tabs its name promises; its labels may hold spaces
+        tabs = _tab_separated(p, sep)
+        gap = "\t" if tabs else " "
 
         def row(cells: list[str]) -> None:
             if writer is None:
@@ -1404,7 +1415,9 @@ def graph_payload(
             touched.update((u, v))
         for i, lab in enumerate(net.labels):
             if i not in touched:
-                row([_edgelist_token(lab, p, sep)])
+                # a .tsv line without a tab is split at spaces: "node 1" alone would be
+                # an edge; the trailing tab keeps the whole file split at tabs
+                row([_edgelist_token(lab, p, sep)] + ([""] if tabs else []))
         payload = buf.getvalue().encode("utf-8")
     return payload
 
