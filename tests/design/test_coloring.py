@@ -247,6 +247,13 @@ def test_costs_too_far_apart_are_rounded_and_not_claimed_optimal():
     assert any("rounded" in note for note in res.notes)
 
 
+def test_costs_whose_total_overflows_are_refused():
+    """Costs of 1e308 on three nodes: every coloring's total was inf, reported as "cost:
+    inf", with exit 0; now a one-line error before the search."""
+    with pytest.raises(GraphInputError, match="would overflow; scale the costs down"):
+        design_coloring(nx.complete_graph(3), 3, "rs=2,2", cost=[1e308, 1e308, 1e308])
+
+
 def test_max_f_total_with_rounded_costs_is_not_claimed_optimal():
     """max:F_total whose last CEGAR level gave the coloring at the maximal F: with costs
     that had to be rounded, that level's cost is not proven minimal, as for the plain

@@ -332,6 +332,12 @@ def _problem(G: Any, k: Any, fixed: Any, capacity: Any, cost: Any) -> _Problem:
             if not np.isfinite(xf) or xf < 0:
                 raise GraphInputError(f"cost of color {c!r} must be finite and >= 0, got {x!r}")
             cost_list.append(xf)
+        if not np.isfinite(max(cost_list) * net.n):
+            # the total of a coloring would overflow to inf, and inf ties every coloring
+            raise GraphInputError(
+                f"costs up to {max(cost_list):g} on {net.n} nodes: a coloring's total cost "
+                "would overflow; scale the costs down"
+            )
     nbrs = [[int(u) for u in net.in_neighbors(v)] for v in range(net.n)]
     return _Problem(net, k, palette, fixed_idx, cap_list, cost_list, nbrs)
 
