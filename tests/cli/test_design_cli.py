@@ -3,13 +3,14 @@ exit codes and one-line errors."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import networkx as nx
 import pytest
 
 from rescon.cli.main import main
-from rescon.io import read_graph
+from rescon.io import read_graph, write_graph
 
 
 @pytest.fixture
@@ -579,3 +580,26 @@ def test_augment_colors_the_out_format_cannot_hold_are_refused_before_the_search
     assert main(["augment", str(src), "--target", "r=2", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert "--out" in err and "two colors print alike" in err and not out.exists()
+
+
+def test_augment_says_where_it_wrote_and_whether_it_is_verified(tmp_path, capsys, monkeypatch):
+    """augment --out printed no "written to" line, even for an undecided result whose
+    unverified graph it wrote (design and grow say where they write)."""
+    import rescon.design as design
+
+    src = tmp_path / "c6.edgelist"
+    write_graph(nx.cycle_graph(6), src)
+    out = tmp_path / "aug.graphml"
+    assert main(["augment", str(src), "--target", "r=2", "--out", str(out)]) == 0
+    assert f"  written to {out}\n" in capsys.readouterr().out and out.exists()
+    real = design.min_edge_augmentation
+
+    def undecided(*args, **kwargs):
+        res = real(*args, **kwargs)
+        return dataclasses.replace(res, feasible=None, proven_optimal=False)
+
+    monkeypatch.setattr(design, "min_edge_augmentation", undecided)
+    out.unlink()
+    assert main(["augment", str(src), "--target", "r=2", "--out", str(out)]) == 1
+    text = capsys.readouterr().out
+    assert f"  written to {out} (not verified to meet the target)\n" in text and out.exists()

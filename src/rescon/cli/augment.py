@@ -27,6 +27,10 @@ examples:
   rescon augment g.graphml --target F_total=2 --out denser.graphml
 compare with: rescon design g.graphml --colors 3 --target rs=4,4
 
+--out: the augmented graph is written when one was found, and also when the search was
+undecided (the edges tried, not verified to meet the target; exit code 1 then); nothing is
+written when the target is impossible. JSON "out" names the file written, or is null.
+
 exit codes: 0 found, 1 impossible or undecided, 2 bad input."""
 
 
@@ -99,6 +103,9 @@ def run(args) -> int:
         arrow = "->" if net.directed else "--"
         for u, v in res.added_edges:
             print(f"  {u} {arrow} {v}")
+        if out["out"] is not None:
+            unverified = "" if res.feasible else " (not verified to meet the target)"
+            print(f"  written to {out['out']}{unverified}")
     if notes and not args.json:
         print("notes: " + "; ".join(notes))
     # an augmentation not proven to meet the target is not a success
