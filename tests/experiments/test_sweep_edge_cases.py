@@ -190,10 +190,13 @@ def test_zero_time_limits_are_refused(extra):
         parse_config(MIXED + extra)
 
 
-def test_zero_tolerance_is_refused():
-    """simulation.tol must be > 0 (agreement is spread <= tol)."""
-    with pytest.raises(Exception, match="must be > 0"):
-        parse_config(MIXED.replace("simulation: {steps: 60}", "simulation: {steps: 60, tol: 0}"))
+def test_negative_tolerance_is_refused_and_zero_is_exact_agreement():
+    """simulation.tol must be >= 0, as for simulate() and `rescon simulate --tol` (it was
+    > 0 here alone): agreement is spread <= tol, so 0 asks for exact agreement."""
+    with pytest.raises(Exception, match="must be >= 0"):
+        parse_config(MIXED.replace("simulation: {steps: 60}", "simulation: {steps: 60, tol: -1}"))
+    cfg = parse_config(MIXED.replace("simulation: {steps: 60}", "simulation: {steps: 60, tol: 0}"))
+    assert cfg.simulation["tol"] == 0.0
 
 
 @pytest.mark.parametrize("p", [1.5, -0.1])

@@ -544,7 +544,8 @@ def parse_config(text: str, *, source: str = "<config>") -> SweepConfig:
     rob["time_limit"] = _time_limit(doc, ("robustness", "time_limit"), rob["time_limit"])
     sim = settings["simulation"]
     sim["steps"] = _int(doc, ("simulation", "steps"), sim["steps"], minimum=1)
-    sim["tol"] = _float(doc, ("simulation", "tol"), sim["tol"], positive=True)
+    # >= 0 as in simulate() and `rescon simulate --tol` (0 = exact agreement)
+    sim["tol"] = _float(doc, ("simulation", "tol"), sim["tol"], nonneg=True)
     sim["model"] = _choice(doc, ("simulation", "model"), sim["model"], MODELS, "model")
     sim["allow_any_adversaries"] = _bool(
         doc, ("simulation", "allow_any_adversaries"), sim["allow_any_adversaries"]
@@ -649,7 +650,9 @@ def _int(
     return int(value)
 
 
-def _float(doc: _Doc, path: tuple, value: Any, *, positive: bool = False) -> float:
+def _float(
+    doc: _Doc, path: tuple, value: Any, *, positive: bool = False, nonneg: bool = False
+) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise doc.error(path, f"must be a number, got {value!r}")
     v = float(value)
@@ -657,6 +660,8 @@ def _float(doc: _Doc, path: tuple, value: Any, *, positive: bool = False) -> flo
         raise doc.error(path, f"must be finite, got {value!r}")
     if positive and v <= 0:
         raise doc.error(path, f"must be > 0, got {value!r}")
+    if nonneg and v < 0:
+        raise doc.error(path, f"must be >= 0, got {value!r}")
     return v
 
 
