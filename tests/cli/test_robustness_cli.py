@@ -472,7 +472,7 @@ def test_unproven_figures_and_undecided_check_are_not_presented_as_exact(monkeyp
     code, out, _ = run_cli(capsys, EXAMPLE, "--time-limit", "5")
     assert code == 0
     assert "between 1 and 3 (not proven)" in out
-    assert "between 1 and ? (not proven)" in out
+    assert "at least 1, no upper bound found (not proven)" in out
     assert "unbounded" in out and "undecided" in out
     assert "In short" not in out  # no summary from unproven figures
     code, out, _ = run_cli(capsys, EXAMPLE, "--time-limit", "5", "--json")
@@ -708,3 +708,16 @@ def test_plot_without_matplotlib_fails_before_the_check(capsys, tmp_path, monkey
     assert code == 2 and out == ""
     assert "optional dependency 'matplotlib' is missing" in err and err.count("\n") == 1
     assert not plot.exists()
+
+
+def test_summary_of_a_graph_without_any_guarantee(tmp_path, capsys):
+    # "W-MSR is guaranteed against nothing (not even agreement ...) in total" read badly
+    path = tmp_path / "two.edgelist"
+    path.write_text("0 1\n2 3\n")
+    code, out, _ = run_cli(capsys, path)
+    assert code == 0
+    assert (
+        "In short: neither W-MSR nor RCP-C has a guarantee, not even of agreement without "
+        "attackers (the largest color class has 4)." in out
+    )
+    assert "guaranteed against nothing" not in out

@@ -377,33 +377,38 @@ def _fig(fig, *, kind: str) -> str:
         if kind == "r" and fig.value == 0:
             return "0 (not even 1-robust)"
         return str(fig.value)
-    upper = "?" if fig.upper is None else str(fig.upper)
-    return f"between {fig.lower} and {upper} (not proven)"
+    if fig.upper is None:
+        return f"at least {fig.lower}, no upper bound found (not proven)"
+    return f"between {fig.lower} and {fig.upper} (not proven)"
 
 
 def _secs(t: float) -> str:
     return "< 0.01 s" if t < 0.01 else f"{t:.2f} s"
 
 
-def _tolerates(fig, what: str) -> str | None:
-    if not fig.proven:
+def _tolerates(fig) -> str | None:
+    if not fig.proven or (fig.value is not None and fig.value < 0):
         return None
     if fig.value is None:
-        return f"any number of {what}s"
-    if fig.value < 0:
-        return "nothing (not even agreement without attackers)"
-    return f"{fig.value} {what}{'' if fig.value == 1 else 's'}"
+        return "any number of malicious nodes"
+    return f"{fig.value} malicious node{'' if fig.value == 1 else 's'}"
 
 
 def _summary(report) -> str | None:
     """One sentence reading the F_total row, when both figures are proven."""
-    a = _tolerates(report.classic_F_total, "malicious node")
-    b = _tolerates(report.colored_F_total, "malicious node")
-    if a is None or b is None:
+    if not (report.classic_F_total.proven and report.colored_F_total.proven):
         return None
+    a, b = _tolerates(report.classic_F_total), _tolerates(report.colored_F_total)
+    tail = f" (the largest color class has {report.largest_class})."
+    if a is None or b is None:
+        # F_total = -1: (1, 1)-robustness with coloring is classic (1, 1)-robustness
+        # (k >= 2 outside colors need d >= 2), so both are -1 together
+        return (
+            "In short: neither W-MSR nor RCP-C has a guarantee, not even of agreement "
+            f"without attackers{tail}"
+        )
     return (
-        f"In short: W-MSR is guaranteed against {a} in total; RCP-C against {b} of one "
-        f"color (the largest color class has {report.largest_class})."
+        f"In short: W-MSR is guaranteed against {a} in total; RCP-C against {b} of one color{tail}"
     )
 
 
