@@ -55,7 +55,8 @@ def register(subparsers) -> None:
         "--bins",
         type=int,
         metavar="N",
-        help="cut a numeric x into N equal-width bins (a text or yes/no x is never cut)",
+        help="cut a numeric x into N equal-width bins, each drawn and listed at its centre "
+        "(a text or yes/no x is never cut)",
     )
     p.add_argument(
         "--out", metavar="FILE", help="figure file (default: <DB stem>-<y>-vs-<x>.png next to DB)"
