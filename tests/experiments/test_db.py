@@ -136,6 +136,24 @@ def test_same_config_needs_resume(tmp_path, task_rows):
     assert len(task_rows(path)) == first.total
 
 
+def test_resume_of_rows_seeded_by_the_32_bit_scheme_is_refused(tmp_path, task_rows):
+    """A database from before 63-bit seeds (no meta seed_scheme): resuming would mix two
+    seed schemes in one sweep, so it is refused; it stays readable, --force-new restarts."""
+    path = tmp_path / "r.sqlite"
+    first = _run(path)
+    con = sqlite3.connect(path)
+    with con:
+        con.execute("DELETE FROM meta WHERE key = 'seed_scheme'")
+        con.execute("DELETE FROM tasks WHERE rowid % 2 = 0")
+    con.close()
+    before = _digest(path)
+    with pytest.raises(DatabaseError, match="earlier rescon.*mix two seed schemes.*--force-new"):
+        _run(path, resume=True)
+    assert _digest(path) == before
+    assert len(views.load_results(path)) == len(task_rows(path))
+    assert _run(path, force_new=True).ran == first.total
+
+
 def test_resume_runs_only_missing_tasks_with_the_same_values(tmp_path, task_rows):
     """Deleting rows and resuming recomputes exactly those rows, with the same values."""
     path = tmp_path / "r.sqlite"

@@ -253,6 +253,35 @@ def test_derived_seeds_are_stable_and_distinct():
     assert len(seeds) == 4
 
 
+def test_replicates_whose_32_bit_seeds_collided_get_different_graphs():
+    """Seeds 16349 and 105269 of this grid got the same 32-bit graph seed, so the two
+    "independent" replicates were one graph; seeds now have 63 bits (and fit SQLite)."""
+    cfg = parse_config(
+        textwrap.dedent(
+            """
+            seed: 0
+            seeds: [16349, 105269]
+            graphs:
+              - family: random_geometric
+                n: [20]
+                avg_degree: [4]
+            colors: [3]
+            F: [1]
+            attacks: ["constant:value=1000"]
+            algorithms: [rcpc]
+            """
+        )
+    )
+    keys = sorted({t.graph_key for t in cfg.tasks()})
+    assert len(keys) == 2
+    seeds = [derive_seed(0, "graph", k) for k in keys]
+    assert seeds[0] != seeds[1] and all(0 <= x < 2**63 for x in seeds)
+    graphs = [build_graph("random_geometric", 20, {"avg_degree": 4}, seed=x) for x in seeds]
+    assert graphs[0].edge_list() != graphs[1].edge_list()
+    many = [derive_seed(0, "graph", f"{i:032x}") for i in range(200)]
+    assert max(many) >= 2**40  # not 32 bits any more
+
+
 def test_rows_do_not_depend_on_job_order():
     """Running the jobs in reverse order yields exactly the same rows (scheduling-free)."""
     cfg = parse_config(BASE.replace("seeds: 2", "seeds: 1"))

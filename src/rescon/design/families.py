@@ -45,7 +45,10 @@ __all__ = [
 
 
 def _nx_seed(rng: np.random.Generator) -> int:
-    return int(rng.integers(2**31 - 1))
+    # 63 bits (networkx seeds a random.Random, any int will do): with 31, two different
+    # seeds of a family collided into one graph for about one pair in 2^31 (a sweep's
+    # replicates are such seeds)
+    return int(rng.integers(2**63 - 1))
 
 
 def _finish(g: nx.Graph, colors: int | None, color_strategy: str, rng) -> Network:

@@ -4,7 +4,7 @@ Layout (``SCHEMA_VERSION`` 2)
 -----------------------------
 ``meta(key TEXT PRIMARY KEY, value TEXT)``
     ``format`` = ``"rescon-sweep"`` (what marks a file as ours), ``schema_version``,
-    ``config_hash`` (:attr:`SweepConfig.hash`), ``config`` (the normalised config as JSON),
+    ``seed_scheme`` (:data:`SEED_SCHEME`; a resume needs the same), ``config_hash`` (:attr:`SweepConfig.hash`), ``config`` (the normalised config as JSON),
     ``config_source``, ``rescon_version``, ``created``, ``n_tasks``.
 ``tasks``
     one row per finished task, ``task_key`` UNIQUE (a hash of the task's parameters and
@@ -61,6 +61,9 @@ __all__ = [
 FORMAT = "rescon-sweep"
 #: 2: adds coloring_key and the proven bounds *_lower / *_upper of every figure
 SCHEMA_VERSION = 2
+#: how the rows' seeds are derived (``meta.seed_scheme``; absent = the 32-bit seeds of
+#: rescon before 63-bit seeds): a resume under another scheme would mix two in one sweep
+SEED_SCHEME = "seedsequence-63"
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 
 _FIGURES = FIGURES
@@ -385,6 +388,13 @@ class ResultsDB:
                     f"{path}: already holds {found.rows} of {total} tasks of this config; "
                     "use --resume to run the missing ones, or --force-new to start over"
                 )
+            elif found.meta.get("seed_scheme", "32-bit") != SEED_SCHEME:
+                raise DatabaseError(
+                    f"{path}: its rows were seeded by an earlier rescon "
+                    f"({found.meta.get('seed_scheme', '32-bit')} seeds, here {SEED_SCHEME}), "
+                    "so resuming would mix two seed schemes in one sweep; use --force-new "
+                    "to start over (the file stays readable by rescon plot)"
+                )
         created = found.state == "missing" or replaced
         if created:
             full = {
@@ -392,6 +402,7 @@ class ResultsDB:
                 "config_hash": config_hash,
                 "format": FORMAT,
                 "schema_version": str(SCHEMA_VERSION),
+                "seed_scheme": SEED_SCHEME,
                 "created": f"{time.time():.3f}",
             }
             _create(path, full)

@@ -66,14 +66,17 @@ _STAGES = {"graph": 0, "coloring": 1, "simulation": 2}
 
 
 def derive_seed(root: int, stage: str, key: str) -> int:
-    """A 32-bit seed for ``stage`` of the item whose parameter hash is ``key``.
+    """A 63-bit seed for ``stage`` of the item whose parameter hash is ``key``.
 
     ``SeedSequence(root, spawn_key=(stage, *key words))``: independent streams for distinct
     keys, identical for identical keys whatever the process or the order of execution.
+    63 bits, not 32: by the birthday bound 32-bit seeds of 50,000 graph keys collide with
+    probability 1/4, and two replicates then were the same graph; 63 bits still fit
+    SQLite's signed INTEGER.
     """
     words = tuple(int(key[i : i + 8], 16) for i in range(0, len(key), 8))
     ss = np.random.SeedSequence(root, spawn_key=(_STAGES[stage], *words))
-    return int(ss.generate_state(1, dtype=np.uint32)[0])
+    return int(ss.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
 
 
 # ------------------------------------------------------------------------------ graphs
