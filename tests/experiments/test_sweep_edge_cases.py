@@ -272,6 +272,32 @@ def test_non_certificate_attacks_use_F_adversaries_when_a_color_class_allows():
         assert len(adv) == 3 and {net.color_of(a) for a in adv} == {"big"}
 
 
+def test_F_at_least_n_on_one_color_leaves_a_normal_node(tmp_path):
+    """One color and F >= n: every node was an adversary and each task an error row
+    ("nothing to simulate"), where run_trials keeps one normal node; the sweep now does
+    too."""
+    text = textwrap.dedent("""\
+        seeds: 1
+        graphs:
+          - family: k_circulant
+            n: 4
+            k: 1
+        colors: [1]
+        F: [4]
+        attacks: ["constant:value=1000"]
+        algorithms: [rcpc]
+        simulation: {steps: 20}
+        """)
+    path = tmp_path / "f.sqlite"
+    _run(path, text)
+    con = sqlite3.connect(path)
+    try:
+        rows = con.execute("SELECT error, n_adversaries FROM tasks").fetchall()
+    finally:
+        con.close()
+    assert rows == [(None, 3)]
+
+
 def _varint(b, i):
     v = 0
     for k in range(9):

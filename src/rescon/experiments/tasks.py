@@ -275,7 +275,10 @@ def _one_color_adversaries(net, F: int, rng: np.random.Generator) -> list:
     big = np.flatnonzero(sizes >= F)
     cls = int(rng.choice(big)) if big.size else int(np.argmax(sizes))
     members = np.flatnonzero(net.colors == cls)
-    chosen = np.sort(rng.choice(members, size=min(F, members.size), replace=False))
+    # at least one normal node, as run_trials' draw_adversaries keeps: with one color and
+    # F >= n every node was an adversary and the task an error row
+    size = min(F, members.size, net.n - 1)
+    chosen = np.sort(rng.choice(members, size=size, replace=False))
     return net.label_list(chosen)
 
 
