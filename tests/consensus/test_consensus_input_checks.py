@@ -108,6 +108,15 @@ BAD_INPUTS = {
         _sim(adversaries=[0], attack=CallableAttack(lambda t, c: ["x"] * c.n_adv)),
         "callable attack 'callable:<lambda>' returned ['x']",
     ),
+    # complex values were cast to real, the imaginary part dropped with a ComplexWarning
+    "callable-returns-complex": (
+        _sim(adversaries=[0], attack=CallableAttack(lambda t, c: np.array([1j] * c.n_adv))),
+        "callable attack 'callable:<lambda>' returned array([0.+1.j])",
+    ),
+    "constant-complex-array": (
+        lambda: Constant(np.array([1 + 0j])),
+        "constant attack: `value` must be a number, a sequence of numbers",
+    ),
     # 8. a single graph for a sequence
     "tv-one-network": (lambda: TimeVaryingNetwork(as_network(K5)), "wrap one graph in a list"),
     "tv-one-nx-graph": (lambda: TimeVaryingNetwork(K5), "wrap one graph in a list"),

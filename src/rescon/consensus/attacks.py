@@ -145,6 +145,15 @@ def describe_value(out: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _real_array(out: Any) -> np.ndarray:
+    """``out`` as float64; complex values raise ValueError (numpy casts them by dropping the
+    imaginary part, with only a ComplexWarning), as complex initial states do."""
+    raw = np.asarray(out)
+    if raw.dtype.kind == "c":
+        raise ValueError("complex values")
+    return raw.astype(np.float64)
+
+
 def attack_values(out: Any, shape: tuple[int, ...], attack: Attack, what: str) -> np.ndarray:
     """What an attack returned, as float64 of ``shape``, or an error saying what it was.
 
@@ -155,7 +164,7 @@ def attack_values(out: Any, shape: tuple[int, ...], attack: Attack, what: str) -
     numpy traceback."""
     arr: np.ndarray | None
     try:
-        arr = np.asarray(out, dtype=np.float64)
+        arr = _real_array(out)
     except (TypeError, ValueError):
         arr = None
     if arr is None or (arr.shape != shape and not (shape[-1] == 1 and arr.shape == shape[:-1])):
@@ -192,7 +201,7 @@ class Constant(Attack):
             _number("constant", "value", value)
         else:
             try:
-                np.asarray(value, dtype=float)
+                _real_array(value)
             except (TypeError, ValueError):
                 raise GraphInputError(
                     f"constant attack: `value` must be a number, a sequence of numbers or a "
@@ -458,7 +467,7 @@ class CallableAttack(Attack):
 
     def _shape(self, out: Any, rows: int, ctx: AttackContext, what: str) -> np.ndarray:
         try:
-            arr = np.asarray(out, dtype=float)
+            arr = _real_array(out)
         except (TypeError, ValueError):
             raise GraphInputError(
                 f"callable attack {self.spec()!r} returned {describe_value(out)}, expected "
