@@ -304,3 +304,26 @@ def test_a_misspelt_color_attribute_is_noted():
     net = as_network(g, color_attr="colour")
     assert net.n_colors == 1 and "no node has the attribute 'colour'" in net.notes[0]
     assert as_network(nx.path_graph(3)).notes == ()
+
+
+def test_color_attr_cannot_apply_to_a_network():
+    """A Network holds its colors: simulate(net, color_attr="os") ran and checked the
+    adversaries under "color", silently; the entry points now refuse it, and a networkx
+    graph still reads the attribute named."""
+    from rescon import simulate
+    from rescon.errors import GraphInputError, ThreatModelError
+    from rescon.robustness.api import max_r
+
+    G = nx.complete_graph(4)
+    nx.set_node_attributes(G, dict(enumerate("aabb")), "color")
+    nx.set_node_attributes(G, dict(enumerate("xyxy")), "os")
+    net = as_network(G)
+    for call in (
+        lambda: simulate(net, F=2, adversaries=[0, 1], color_attr="os", steps=2),
+        lambda: max_r(net, colored=True, color_attr="os"),
+    ):
+        with pytest.raises(GraphInputError, match="color_attr='os' reads a networkx graph"):
+            call()
+    with pytest.raises(ThreatModelError, match="share one color"):
+        simulate(G, F=2, adversaries=[0, 1], color_attr="os", steps=2)
+    assert simulate(net, F=2, adversaries=[0, 1], steps=2).steps == 2

@@ -28,7 +28,7 @@ import numpy as np
 from rescon._checks import check_int
 from rescon.errors import GraphInputError
 
-__all__ = ["DEFAULT_COLOR", "Network", "as_network"]
+__all__ = ["DEFAULT_COLOR", "Network", "as_network", "network_of"]
 
 #: Color given to every node of a graph that carries no colors at all.
 DEFAULT_COLOR: Hashable = 0
@@ -416,3 +416,20 @@ def as_network(
         notes=tuple(notes),
         _index=index,
     )
+
+
+def network_of(graph: Any, color_attr: str | None = "color") -> Network:
+    """:func:`as_network` for the analysis entry points (robustness, simulation, design).
+
+    A :class:`Network` holds the colors it was built with, so a ``color_attr`` other than
+    the default cannot apply to it: refused, where it used to be ignored (a simulation
+    then checked and ran the adversaries under the wrong attribute).
+    """
+    if isinstance(graph, Network) and color_attr not in ("color", None):
+        raise GraphInputError(
+            f"color_attr={color_attr!r} reads a networkx graph's node attribute, but a "
+            "rescon.Network already holds its colors; build it with "
+            f"as_network(G, color_attr={color_attr!r}) (or read_graph(..., "
+            f"color_attr={color_attr!r})) and leave color_attr out here"
+        )
+    return as_network(graph, color_attr=color_attr)

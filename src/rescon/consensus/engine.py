@@ -34,7 +34,7 @@ from rescon.consensus.threat import (
 )
 from rescon.consensus.timevarying import TimeVaryingNetwork
 from rescon.errors import GraphInputError, ThreatModelError
-from rescon.network import Network, as_network
+from rescon.network import Network, network_of
 
 __all__ = ["simulate"]
 
@@ -366,7 +366,7 @@ def _make_setup(G, algorithm, F, model, steps, tol, weights, early_stop, keep, c
             f"`color_attr`={color_attr!r}, but the time-varying network read its colors from "
             f"{tv.color_attr!r}; pass color_attr to TimeVaryingNetwork instead"
         )
-    net = tv.base if tv is not None else as_network(G, color_attr=color_attr)
+    net = tv.base if tv is not None else network_of(G, color_attr=color_attr)
     alg = get_algorithm(algorithm)
     F = check_F(F)
     model = parse_model(model)

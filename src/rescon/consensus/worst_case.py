@@ -42,7 +42,7 @@ from rescon.consensus.algorithms import get_algorithm
 from rescon.consensus.attacks import Hold
 from rescon.consensus.threat import check_F
 from rescon.errors import GraphInputError, SolverError
-from rescon.network import Network, as_network
+from rescon.network import Network, as_network, network_of
 
 __all__ = ["WorstCase", "valid_nodes", "worst_case_attack"]
 
@@ -110,14 +110,16 @@ class WorstCase:
                 f"rescon.simulate directly to change it"
             )
         kwargs.setdefault("allow_any_adversaries", not self.one_color)
+        # the attribute the attack was built from, unless the caller names one (which a
+        # Network, holding its colors already, cannot take: network_of refuses it)
+        read = network_of if "color_attr" in kwargs else as_network
         kwargs.setdefault("color_attr", self.color_attr)
         from rescon.consensus.timevarying import TimeVaryingNetwork
 
-        net = (
-            G.base
-            if isinstance(G, TimeVaryingNetwork)
-            else as_network(G, color_attr=kwargs["color_attr"])
-        )
+        tv = isinstance(G, TimeVaryingNetwork)
+        net = G.base if tv else read(G, color_attr=kwargs["color_attr"])
+        if not tv:
+            kwargs["color_attr"] = "color"  # net holds the colors read above
         if set(net.labels) != set(self.init):
             # simulate would draw random initial values for the nodes the attack does not
             # know and run an attack that need not block on another graph
@@ -132,7 +134,7 @@ class WorstCase:
                 f"WorstCase.simulate: not the graph the attack was built for ({what})"
             )
         return simulate(
-            G if isinstance(G, TimeVaryingNetwork) else net,
+            G if tv else net,
             algorithm=self.algorithm,
             F=self.F,
             adversaries=self.adversaries,
@@ -261,7 +263,7 @@ def worst_case_attack(
     >>> wc.simulate(G, steps=100).agreement
     False
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     F = check_F(F)
     alg = get_algorithm(algorithm)
     a = as_number(a, f"worst-case attack: `a` must be a number, got {a!r}")

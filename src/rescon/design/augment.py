@@ -31,7 +31,7 @@ from rescon.design import _engine
 from rescon.design._cegar import post_pair_fine
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError, SolverError, require
-from rescon.network import Network, as_network
+from rescon.network import Network, as_network, network_of
 from rescon.robustness.notions import Notion, check_time_limit
 from rescon.robustness.results import Certificate
 
@@ -336,7 +336,7 @@ def min_edge_augmentation(
     time_limit = check_time_limit(time_limit)
     dropped: list[str] = []
     try:
-        user = as_network(G, color_attr=color_attr)
+        user = network_of(G, color_attr=color_attr)
     except GraphInputError as exc:
         user = None  # e.g. partial colors: they play no part in a classic target
         dropped.append(f"the input's colors are not kept ({exc})")

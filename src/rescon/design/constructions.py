@@ -35,7 +35,7 @@ from rescon._interrupt import solve_cpsat
 from rescon._labels import fresh_labels
 from rescon.design.targets import Target, parse_target
 from rescon.errors import GraphInputError
-from rescon.network import Network, as_network
+from rescon.network import Network, as_network, network_of
 from rescon.robustness.notions import check_time_limit
 
 __all__ = [
@@ -619,7 +619,7 @@ def theorem5_coloring(
         ``vertex_without_triangle``, ``proper_colors``, ``coloring_method``,
         ``monochromatic_robust``.
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     if method not in ("auto", "dsatur", "exact"):
         raise GraphInputError(f"unknown method {method!r}; valid: 'auto', 'dsatur', 'exact'")
     time_limit = check_time_limit(time_limit)

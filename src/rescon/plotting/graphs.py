@@ -13,7 +13,7 @@ from typing import Any
 
 from rescon._checks import as_number
 from rescon.errors import GraphInputError, require
-from rescon.network import Network, as_network
+from rescon.network import Network, network_of
 
 __all__ = ["circular_positions", "draw_network", "new_figure", "palette"]
 
@@ -151,7 +151,7 @@ def draw_network(
     from matplotlib.lines import Line2D
 
     given = net
-    net = as_network(net, color_attr=color_attr)
+    net = network_of(net, color_attr=color_attr)
     if ax is None:
         _, ax = new_figure()
     if pos is None and hasattr(given, "nodes") and not isinstance(given, Network):

@@ -47,7 +47,7 @@ from typing import Any
 from rescon import _interrupt
 from rescon._checks import check_bool
 from rescon.errors import GraphInputError, reraise_interrupt
-from rescon.network import Network, as_network
+from rescon.network import Network, network_of
 from rescon.robustness.notions import (
     Notion,
     check_params,
@@ -233,7 +233,7 @@ def is_robust(
     >>> res.holds, len(res.certificate.S1) + len(res.certificate.S2) <= 5
     (False, True)
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
     notion = parse_notion(notion)
     r_, s_ = check_params(notion, r, s)
@@ -300,7 +300,7 @@ def robustness_report(
     >>> rep.classic_r.value, rep.classic_s.unbounded, rep.classic_F_total.value
     (3, True, 2)
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
     backend = get_backend(method, net)
     plan = _rescue(method, net, time_limit, colored=False)
@@ -358,7 +358,7 @@ def verify_certificate(
     GraphInputError
         Empty or overlapping sets, unknown nodes, missing or bad r / s.
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     notion = parse_notion(notion)
     r_, s_ = check_params(notion, r, s)
     S1, S2 = _certificate_sets(certificate)
@@ -443,7 +443,7 @@ def max_r(
     >>> max_r(nx.complete_graph(6)).value   # K_n is ceil(n/2)-robust (LeBlanc 2013)
     3
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
@@ -476,7 +476,7 @@ def max_s(
     >>> max_s(nx.complete_graph(5), 2).unbounded
     True
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     notion = Notion.COLORED_RS if colored else Notion.CLASSIC_RS
@@ -543,7 +543,7 @@ def f_total(
     >>> f_total(nx.complete_graph(7)).value
     3
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
@@ -573,7 +573,7 @@ def f_local(
     >>> f_local(nx.complete_graph(6)).value   # 3-robust -> F = 1
     1
     """
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
     ex = _exact_or_none(method, net)
@@ -614,7 +614,7 @@ def robustness_figure(
         raise GraphInputError(f"unknown figure {name!r}; valid: {', '.join(FIGURES)}")
     if r is not None and name != "classic_s":
         raise GraphInputError(f"`r` applies only to the figure 'classic_s', not {name!r}")
-    net = as_network(G, color_attr=color_attr)
+    net = network_of(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
     colored = name.startswith("colored_")
     kind = name.split("_", 1)[1]
