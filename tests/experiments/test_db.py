@@ -51,6 +51,17 @@ def _digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def _edit(path: Path, *statements: str) -> None:
+    """Run SQL on a results database behind rescon's back, folded into the main file (so
+    that _digest sees the edit and a refusal that leaves the file untouched is checked)."""
+    con = sqlite3.connect(path)
+    with con:
+        for sql in statements:
+            con.execute(sql)
+    con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    con.close()
+
+
 def _foreign_sqlite(path: Path) -> None:
     con = sqlite3.connect(path)
     con.execute("CREATE TABLE invoices (id INTEGER, total REAL)")
@@ -141,11 +152,9 @@ def test_resume_of_rows_seeded_by_the_32_bit_scheme_is_refused(tmp_path, task_ro
     seed schemes in one sweep, so it is refused; it stays readable, --force-new restarts."""
     path = tmp_path / "r.sqlite"
     first = _run(path)
-    con = sqlite3.connect(path)
-    with con:
-        con.execute("DELETE FROM meta WHERE key = 'seed_scheme'")
-        con.execute("DELETE FROM tasks WHERE rowid % 2 = 0")
-    con.close()
+    _edit(
+        path, "DELETE FROM meta WHERE key = 'seed_scheme'", "DELETE FROM tasks WHERE rowid % 2 = 0"
+    )
     before = _digest(path)
     with pytest.raises(DatabaseError, match="earlier rescon.*mix two seed schemes.*--force-new"):
         _run(path, resume=True)
@@ -199,11 +208,7 @@ def test_other_schema_version_needs_force_new(tmp_path):
     untouched; --force-new may replace it, since it is ours."""
     path = tmp_path / "r.sqlite"
     _run(path)
-    con = sqlite3.connect(path)
-    with con:
-        con.execute("UPDATE meta SET value = '99' WHERE key = 'schema_version'")
-    con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
-    con.close()
+    _edit(path, "UPDATE meta SET value = '99' WHERE key = 'schema_version'")
     before = _digest(path)
     with pytest.raises(DatabaseError, match=f"schema version '99'.*reads version {SCHEMA_VERSION}"):
         _run(path, resume=True)
