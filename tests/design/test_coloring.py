@@ -473,11 +473,11 @@ def test_the_colored_r_figure_keeps_to_the_deadline(monkeypatch):
     if proven:
         assert is_robust(net, "colored_r", r, method="cpsat").holds
         assert not is_robust(net, "colored_r", r + 1, method="cpsat").holds
+    # the route depends on the estimate of the exact engine's seconds, not on the clock:
+    # n = 12 fits in 5 s, so the exact engine answers
     small = as_network(nx.circulant_graph(12, [1, 2]))
-    assert _engine.colored_r(small, deadline=time.perf_counter() + 5.0) == (
-        real(small, colored=True).value,
-        True,
-    )
+    got = _engine.colored_r(small, deadline=time.perf_counter() + 5.0)
+    assert got == (real(small, colored=True).value, True)
     assert len(calls) == 1
 
 
