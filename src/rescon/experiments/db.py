@@ -4,7 +4,8 @@ Layout (``SCHEMA_VERSION`` 2)
 -----------------------------
 ``meta(key TEXT PRIMARY KEY, value TEXT)``
     ``format`` = ``"rescon-sweep"`` (what marks a file as ours), ``schema_version``,
-    ``seed_scheme`` (:data:`SEED_SCHEME`; a resume needs the same), ``config_hash`` (:attr:`SweepConfig.hash`), ``config`` (the normalised config as JSON),
+    ``seed_scheme`` (:data:`SEED_SCHEME`; a resume needs the same), ``config_hash``
+    (:attr:`SweepConfig.hash`), ``config`` (the normalised config as JSON),
     ``config_source``, ``rescon_version``, ``created``, ``n_tasks``.
 ``tasks``
     one row per finished task, ``task_key`` UNIQUE (a hash of the task's parameters and
