@@ -159,3 +159,15 @@ def test_medium_graph_blocks_agree():
     assert _values(base) == _values(other)
     for fig in other.figures().values():
         assert fig.proven
+
+
+def test_verify_certificate_keeps_true_and_1_apart_as_the_engines_do():
+    """Colors True and 1 are two colors to the engines (K5 colored True, 1, 2, 3, 4 is
+    mono-chromatic robust) but equal in Python: verify_certificate compared the labels
+    and "verified" a mono pair of that robust graph."""
+    import networkx as nx
+
+    G = nx.complete_graph(5)
+    nx.set_node_attributes(G, {0: True, 1: 1, 2: 2, 3: 3, 4: 4}, "color")
+    assert is_robust(G, "mono").holds
+    assert not verify_certificate(G, ([0, 1, 2], [3, 4]), "mono")

@@ -250,7 +250,8 @@ def verify_pair(gd: GraphData, pair: Pair, notion: Notion, r: int, s: int) -> Ce
     net = gd.net
     in_nbrs = {lab: net.label_list(net.in_neighbors(i)) for i, lab in enumerate(net.labels)}
     cert = to_certificate(gd, pair)
-    if not pair_violates(in_nbrs, net.coloring(), cert.S1, cert.S2, notion, r, s):
+    color = {lab: int(c) for lab, c in zip(net.labels, net.colors, strict=True)}  # codes
+    if not pair_violates(in_nbrs, color, cert.S1, cert.S2, notion, r, s):
         raise SolverError(
             f"internal error: a pair found by the solver does not violate {notion.value} "
             f"at r={r}, s={s}"

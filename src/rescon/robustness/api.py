@@ -365,7 +365,10 @@ def verify_certificate(
     in_nbrs: dict[Hashable, list] = {
         lab: net.label_list(net.in_neighbors(i)) for i, lab in enumerate(net.labels)
     }
-    color = net.coloring()
+    # the network's color codes, not the labels: True and 1 are two colors to the
+    # engines, but equal as Python values (a robust K5 colored True, 1, 2, 3, 4 had a
+    # "verified" mono pair)
+    color = {lab: int(c) for lab, c in zip(net.labels, net.colors, strict=True)}
     return pair_violates(in_nbrs, color, S1, S2, notion, r_, s_)
 
 
