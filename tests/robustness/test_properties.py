@@ -171,3 +171,29 @@ def test_verify_certificate_keeps_true_and_1_apart_as_the_engines_do():
     nx.set_node_attributes(G, {0: True, 1: 1, 2: 2, 3: 3, 4: 4}, "color")
     assert is_robust(G, "mono").holds
     assert not verify_certificate(G, ([0, 1, 2], [3, 4]), "mono")
+
+
+def test_a_report_proving_mono_robustness_closes_colored_r_as_unbounded():
+    """Colored max r is unbounded exactly when mono-chromatic robust (SPEC §2): a report
+    whose mono decision held while the colored r search was left open said
+    monochromatic_robust=True next to an open colored r (a time-dependent CP-SAT case,
+    forced here by a decision oracle that never answers)."""
+    import networkx as nx
+
+    from rescon.network import as_network
+    from rescon.robustness import _ip_common as ipc
+
+    G = nx.complete_graph(6)
+    nx.set_node_attributes(G, dict(enumerate(range(6))), "color")
+    rep = ipc.build_report(
+        as_network(G),
+        method="cpsat",
+        decide=lambda notion, r, s, tl, hint: (ipc.UNKNOWN, None),
+        pairs=[],
+        clock=ipc.Clock(5.0),
+        progress=False,
+        mono_decide=lambda tl: (ipc.HOLDS, None),
+    )
+    assert rep.monochromatic_robust is True
+    assert rep.colored_r.proven and rep.colored_r.value is None
+    assert rep.colored_F_local.proven and rep.colored_F_local.value is None

@@ -1110,7 +1110,10 @@ def build_report(
                 mono = False
                 pool.add(pair)
             elif status == HOLDS:
+                # mono-chromatic robust is colored max r unbounded (SPEC §2): close the
+                # figure, which the report otherwise left open next to mono = True
                 mono = True
+                figs["colored_r"] = Figure.exact(None)
 
         # ---- colored F_total: at least the classic one (valid sets only grow with
         # coloring); the same lemma holds with coloring: drop X (one color) from a
