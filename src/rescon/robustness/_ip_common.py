@@ -62,7 +62,7 @@ import numpy as np
 from rescon import _interrupt
 from rescon.errors import SolverError
 from rescon.network import Network
-from rescon.robustness.notions import Notion, pair_violates
+from rescon.robustness.notions import Notion, label_view, pair_violates
 from rescon.robustness.results import (
     S_AT_R0_NOTE,
     S_WITHOUT_R_NOTE,
@@ -248,9 +248,8 @@ def to_certificate(gd: GraphData, pair: Pair) -> Certificate:
 def verify_pair(gd: GraphData, pair: Pair, notion: Notion, r: int, s: int) -> Certificate:
     """Re-check a pair with the plain :func:`pair_violates`; ``SolverError`` if it fails."""
     net = gd.net
-    in_nbrs = {lab: net.label_list(net.in_neighbors(i)) for i, lab in enumerate(net.labels)}
+    in_nbrs, color = label_view(net)
     cert = to_certificate(gd, pair)
-    color = {lab: int(c) for lab, c in zip(net.labels, net.colors, strict=True)}  # codes
     if not pair_violates(in_nbrs, color, cert.S1, cert.S2, notion, r, s):
         raise SolverError(
             f"internal error: a pair found by the solver does not violate {notion.value} "

@@ -40,7 +40,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import time
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
 
@@ -52,6 +52,7 @@ from rescon.robustness.notions import (
     Notion,
     check_params,
     check_time_limit,
+    label_view,
     pair_violates,
     parse_notion,
 )
@@ -362,13 +363,7 @@ def verify_certificate(
     notion = parse_notion(notion)
     r_, s_ = check_params(notion, r, s)
     S1, S2 = _certificate_sets(certificate)
-    in_nbrs: dict[Hashable, list] = {
-        lab: net.label_list(net.in_neighbors(i)) for i, lab in enumerate(net.labels)
-    }
-    # the network's color codes, not the labels: True and 1 are two colors to the
-    # engines, but equal as Python values (a robust K5 colored True, 1, 2, 3, 4 had a
-    # "verified" mono pair)
-    color = {lab: int(c) for lab, c in zip(net.labels, net.colors, strict=True)}
+    in_nbrs, color = label_view(net)
     return pair_violates(in_nbrs, color, S1, S2, notion, r_, s_)
 
 

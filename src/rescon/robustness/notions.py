@@ -121,6 +121,18 @@ def _counts(v: Hashable, S: set, in_nbrs: dict, color: dict, notion: Notion, r: 
     return k >= 3
 
 
+def label_view(net) -> tuple[dict, dict]:
+    """``(in_nbrs, color)`` of a Network for :func:`pair_violates`, keyed by node label.
+
+    Colors are the network's codes, not their labels: True and 1 are two colors to the
+    engines but equal as Python values (a robust K5 colored True, 1, 2, 3, 4 had a
+    "verified" mono pair when labels were compared).
+    """
+    in_nbrs = {lab: net.label_list(net.in_neighbors(i)) for i, lab in enumerate(net.labels)}
+    color = {lab: int(c) for lab, c in zip(net.labels, net.colors, strict=True)}
+    return in_nbrs, color
+
+
 def pair_violates(
     in_nbrs: dict,
     color: dict,
