@@ -253,7 +253,9 @@ def _run_figure(args, net) -> int:
 
     from rescon.robustness import api
 
-    method = api.resolve_method(args.method, net)
+    method = api.resolve_method(
+        args.method, net, time_limit=args.time_limit, work=api.figure_work(args.figure)
+    )
     t0 = time.perf_counter()
     r = args.r
     s_notes: list[str] = []

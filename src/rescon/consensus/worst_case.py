@@ -189,7 +189,9 @@ def _one_color_wmsr_pair(
     up to AUTO_EXACT_MAX_NODES, and wherever ``method`` resolves to the exact engine)."""
     from rescon.robustness.api import AUTO_EXACT_MAX_NODES, is_robust, resolve_method
 
-    if net.n <= AUTO_EXACT_MAX_NODES or resolve_method(method, net) == "exact":
+    # the exact pass: one classic (r, s) channel per color, as a colored (r, s) check
+    exact = resolve_method(method, net, time_limit=time_limit, work="colored_rs") == "exact"
+    if net.n <= AUTO_EXACT_MAX_NODES or exact:
         from rescon.robustness.exact import one_color_classic_pair
 
         pair = one_color_classic_pair(net, r, r)

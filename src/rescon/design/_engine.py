@@ -39,7 +39,9 @@ def check(
     proven : bool
         Whether ``holds`` is proven.
     """
-    if net.n <= exact_limit() and (time_limit is None or exact_seconds(net.n) <= time_limit):
+    if net.n <= exact_limit() and (
+        time_limit is None or _exact_seconds(net, notion.value) <= time_limit
+    ):
         from rescon.robustness.exact import exact_check
 
         holds, pair = exact_check(net, notion, r, s)
@@ -58,14 +60,10 @@ def check(
     return res.holds, None, bool(res.proven)
 
 
-#: seconds of one exact check at n = 30 (colored notions, measured 20-45 s); it halves
-#: with each node fewer
-EXACT_SECONDS_AT_30 = 45.0
+def _exact_seconds(net: Network, work: str) -> float:
+    from rescon.robustness.exact import estimated_seconds
 
-
-def exact_seconds(n: int) -> float:
-    """A generous estimate of one exact check's seconds on ``n`` nodes."""
-    return EXACT_SECONDS_AT_30 * 2.0 ** (n - 30)
+    return estimated_seconds(net, work)
 
 
 def _has_cpsat() -> bool:
@@ -84,7 +82,7 @@ def colored_r(net: Network, *, deadline: float | None = None) -> tuple[int | Non
     ``(None, False)``, never a bound passed off as the value.
     """
     left = remaining(deadline)
-    if net.n <= exact_limit() and (left is None or exact_seconds(net.n) <= left):
+    if net.n <= exact_limit() and (left is None or _exact_seconds(net, "colored_r") <= left):
         from rescon.robustness import exact
 
         return exact.r_figure(net, colored=True).value, True

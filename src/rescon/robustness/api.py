@@ -25,6 +25,13 @@ Methods
     >= 8 against >= 13 and >= 6), and
     ``"cpsat"`` on the others, where it is several times faster (G(40, 0.3): 1.5 s against
     6.6 s; random 10-regular n = 100: about 2.5 s).
+    With a time limit, dense graphs of 27-30 nodes go to ``"milp"`` instead when the exact
+    engine, which cannot be cut short, would need more than the limit by
+    :func:`~rescon.robustness.exact.estimated_seconds` (G(30, 0.75), 6 colors: a 5 s
+    report ran 107 s there, and a 2 s mono-chromatic check 56 s; HiGHS decided the latter
+    in 1.5 s). A report then gives ``RESCUE_SHARE`` of the limit to MILP and the exact
+    engine's classic passes finish the classic figures left open (``"milp+exact"``),
+    when such a pass fits in the rest.
     On sparse graphs of 27-30 nodes CP-SAT runs first with ``RESCUE_SHARE`` of the time
     limit and the exact engine finishes what it left open (``method`` then reads
     ``"cpsat+exact"``). If the CP-SAT backend cannot be imported, ``"exact"`` as long as
@@ -74,6 +81,7 @@ __all__ = [
     "RESCUE_SHARE",
     "f_local",
     "f_total",
+    "figure_work",
     "get_backend",
     "is_dense",
     "is_monochromatic_robust",
@@ -137,29 +145,47 @@ def _import_backend(method: str) -> ModuleType:
         raise
 
 
-def resolve_method(method: str, net: Network) -> str:
-    """The concrete backend name ``method`` stands for on ``net`` (resolves ``"auto"``)."""
+def _available(method: str) -> bool:
+    try:
+        importlib.import_module(METHODS[method])
+    except ImportError as exc:
+        reraise_interrupt(exc)
+        return False
+    return True
+
+
+def resolve_method(
+    method: str, net: Network, *, time_limit: float | None = None, work: str = "report"
+) -> str:
+    """The concrete backend name ``method`` stands for on ``net`` (resolves ``"auto"``).
+
+    ``time_limit`` and ``work`` (what is asked: see
+    :func:`rescon.robustness.exact.estimated_seconds`) matter on dense graphs of
+    ``AUTO_EXACT_MAX_NODES + 1`` to ``EXACT_MAX_NODES`` nodes only: there ``"auto"`` takes
+    ``"milp"``, which keeps to the limit, when the exact engine, which cannot be cut
+    short, would need more (G(30, 0.75), 6 colors: a report with a 5 s limit ran 107 s).
+    """
     if not isinstance(method, str) or (method != "auto" and method not in METHODS):
         raise GraphInputError(f"unknown method {method!r}; valid methods: {_valid_methods()}")
     if method != "auto":
         return method
-    from rescon.robustness.exact import EXACT_MAX_NODES
+    from rescon.robustness.exact import EXACT_MAX_NODES, estimated_seconds
 
     if net.n <= AUTO_EXACT_MAX_NODES:
         return "exact"
     if is_dense(net):
-        return "exact" if net.n <= EXACT_MAX_NODES else "milp"
-    try:
-        importlib.import_module(METHODS["cpsat"])
-    except ImportError as exc:
-        reraise_interrupt(exc)
-        if net.n <= EXACT_MAX_NODES:
-            return "exact"
-        raise GraphInputError(
-            f"the graph has {net.n} nodes, more than the exact method's {EXACT_MAX_NODES}, "
-            f"and the CP-SAT backend is not available (pip install 'rescon[solvers]')"
-        ) from None
-    return "cpsat"
+        if net.n > EXACT_MAX_NODES:
+            return "milp"
+        slow = time_limit is not None and estimated_seconds(net, work) > time_limit
+        return "milp" if slow and _available("milp") else "exact"
+    if _available("cpsat"):
+        return "cpsat"
+    if net.n <= EXACT_MAX_NODES:
+        return "exact"
+    raise GraphInputError(
+        f"the graph has {net.n} nodes, more than the exact method's {EXACT_MAX_NODES}, "
+        f"and the CP-SAT backend is not available (pip install 'rescon[solvers]')"
+    )
 
 
 def _rescue(
@@ -178,13 +204,37 @@ def _rescue(
     return RESCUE_SHARE * time_limit, time.perf_counter() + time_limit
 
 
+def _dense_rescue(
+    method: str, net: Network, time_limit: float | None
+) -> tuple[float, float | None] | None:
+    """``(MILP seconds, deadline of the call)`` when ``"auto"`` sent a report on a dense
+    graph within the exact engine's reach to MILP for want of time: the exact engine's
+    classic passes (a few seconds each at n = 30, a colored one about 50 s) then finish
+    the classic figures MILP left open (G(30, 0.75), 5 s: classic max r proven 12 where
+    MILP alone left [9, 12]). Only when such a pass fits in the share MILP leaves."""
+    from rescon.robustness.exact import EXACT_MAX_NODES, estimated_seconds
+
+    if method != "auto" or time_limit is None or not is_dense(net):
+        return None
+    if not AUTO_EXACT_MAX_NODES < net.n <= EXACT_MAX_NODES:
+        return None
+    if resolve_method(method, net, time_limit=time_limit) != "milp":
+        return None
+    if estimated_seconds(net, "classic_r") > (1 - RESCUE_SHARE) * time_limit:
+        return None
+    return RESCUE_SHARE * time_limit, time.perf_counter() + time_limit
+
+
 def _left(deadline: float | None) -> float | None:
     return None if deadline is None else deadline - time.perf_counter()
 
 
-def get_backend(method: str, net: Network) -> ModuleType:
-    """The backend module for ``method`` on ``net`` (``"auto"`` resolved)."""
-    return _import_backend(resolve_method(method, net))
+def get_backend(
+    method: str, net: Network, *, time_limit: float | None = None, work: str = "report"
+) -> ModuleType:
+    """The backend module for ``method`` on ``net`` (``"auto"`` resolved, see
+    :func:`resolve_method`)."""
+    return _import_backend(resolve_method(method, net, time_limit=time_limit, work=work))
 
 
 def is_robust(
@@ -238,7 +288,7 @@ def is_robust(
     time_limit = check_time_limit(time_limit)
     notion = parse_notion(notion)
     r_, s_ = check_params(notion, r, s)
-    backend = get_backend(method, net)
+    backend = get_backend(method, net, time_limit=time_limit, work=notion.value)
     plan = _rescue(method, net, time_limit, notion.colored)
     if plan is None:
         return backend.check(net, notion, r_, s_, time_limit=time_limit, progress=progress)
@@ -303,8 +353,8 @@ def robustness_report(
     """
     net = network_of(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
-    backend = get_backend(method, net)
-    plan = _rescue(method, net, time_limit, colored=False)
+    backend = get_backend(method, net, time_limit=time_limit)
+    plan = _rescue(method, net, time_limit, colored=False) or _dense_rescue(method, net, time_limit)
     if plan is None:
         return backend.report(net, time_limit=time_limit, progress=progress)
     first, deadline = plan
@@ -370,7 +420,7 @@ def verify_certificate(
 # ---------------------------------------------------------------------- single figures
 def _single_figure(method: str, net: Network, name: str, time_limit: float | None) -> Figure | None:
     """One figure from a backend that computes it alone (``figure``), else ``None``."""
-    backend = get_backend(method, net)
+    backend = get_backend(method, net, time_limit=time_limit, work=figure_work(name))
     fn = getattr(backend, "figure", None)
     if fn is None:
         return None
@@ -416,8 +466,16 @@ def _f_local_of_r(fig: Figure) -> Figure:
     return Figure.bounds((fig.lower - 1) // 2, up, fig.certificate)
 
 
-def _exact_or_none(method: str, net: Network):
-    if resolve_method(method, net) == "exact":
+def figure_work(name: str) -> str:
+    """What the exact engine runs for a figure (a report figure's name, or a backend's
+    short ``"classic_F"``), as :func:`resolve_method`'s ``work``: F_local and max s at max
+    r start from max r."""
+    side, what = name.split("_", 1)
+    return f"{side}_F_total" if what in ("F", "F_total") else f"{side}_r"
+
+
+def _exact_or_none(method: str, net: Network, time_limit: float | None, work: str):
+    if resolve_method(method, net, time_limit=time_limit, work=work) == "exact":
         from rescon.robustness import exact
 
         return exact
@@ -444,7 +502,7 @@ def max_r(
     net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
-    ex = _exact_or_none(method, net)
+    ex = _exact_or_none(method, net, time_limit, "colored_r" if colored else "classic_r")
     if ex is not None:
         return ex.r_figure(net, colored=colored)
     return _backend_figure(
@@ -479,7 +537,7 @@ def max_s(
     time_limit = check_time_limit(time_limit)
     notion = Notion.COLORED_RS if colored else Notion.CLASSIC_RS
     r_, _ = check_params(notion, r, 1)
-    ex = _exact_or_none(method, net)
+    ex = _exact_or_none(method, net, time_limit, notion.value)
     if ex is not None:
         return ex.s_figure(net, r_, colored=colored)
     # other backends: binary search on s (monotone), keeping what is proven; s = 1 first
@@ -544,7 +602,8 @@ def f_total(
     net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
-    ex = _exact_or_none(method, net)
+    work = "colored_F_total" if colored else "classic_F_total"
+    ex = _exact_or_none(method, net, time_limit, work)
     if ex is not None:
         return ex.f_total_figure(net, colored=colored, time_limit=time_limit)
     return _backend_figure(
@@ -574,7 +633,7 @@ def f_local(
     net = network_of(G, color_attr=color_attr)
     colored = check_bool("colored", colored)
     time_limit = check_time_limit(time_limit)
-    ex = _exact_or_none(method, net)
+    ex = _exact_or_none(method, net, time_limit, "colored_r" if colored else "classic_r")
     if ex is not None:
         # the exact engine's figures are always proven
         return _f_local_of_r(ex.r_figure(net, colored=colored))
@@ -635,7 +694,8 @@ def _classic_s_figure(
     if net.n == 1:
         return robustness_report(net, method=method).classic_s, r, []  # single node
     opts: dict[str, Any] = dict(colored=False, method=method)
-    exact = resolve_method(method, net) == "exact"
+    # on the exact engine max r and max s take a pass each, whatever the limit
+    exact = resolve_method(method, net, time_limit=time_limit, work="classic_r") == "exact"
     deadline = None if time_limit is None or exact else time.perf_counter() + time_limit
     if r is None:
         fig = max_r(net, time_limit=time_limit, **opts)

@@ -68,6 +68,7 @@ __all__ = [
     "EXACT_MAX_NODES",
     "MEMORY_BUDGET",
     "check",
+    "estimated_seconds",
     "exact_check",
     "exact_figures",
     "f_total_figure",
@@ -93,6 +94,44 @@ BLOCK_BITS = 10
 _R_TYPE_CODE = {Notion.CLASSIC_R: 0, Notion.COLORED_R: 1, Notion.MONO: 1}
 
 Pair = tuple[np.ndarray, np.ndarray]
+
+#: Seconds of one channel pass at n = 30, generous (dense graphs, the shared 2-core
+#: machine; G(30, 0.75) with 6 colors and G(28, 0.75) with 1-10 colors, times 4): a
+#: classic key channel about 2-4 s, a colored one (its k >= 2 or k >= 3 clause) 36-50 s
+#: for 1-10 colors, an (r, s) channel 3-4 s (a colored (r, s) pass runs one per color).
+#: Each halves with every node fewer. Sparse graphs take a fraction of this.
+PASS_SECONDS_AT_30 = {"key": 4.0, "colored_key": 50.0, "sum": 4.0}
+
+#: (r, s) passes an F_total search runs, about (galloping, then bisection)
+_F_SEARCH_PASSES = 5
+
+
+def estimated_seconds(net: Network, work: str) -> float:
+    """A generous estimate of the exact engine's seconds for ``work`` on ``net``, which no
+    time limit can shorten by much (a pass cannot be cut short; only the F_total searches
+    stop between passes).
+
+    ``work``: a notion's name (one check; also max r for ``"classic_r"`` and
+    ``"colored_r"``, max s at a given r for ``"classic_rs"`` and ``"colored_rs"``),
+    ``"classic_F_total"``, ``"colored_F_total"`` or ``"report"`` (every figure).
+    """
+    key, ckey, one = (PASS_SECONDS_AT_30[k] for k in ("key", "colored_key", "sum"))
+    colored_sums = one * max(1, net.n_colors)
+    passes = {
+        "classic_r": key,
+        "classic_rs": one,
+        "colored_r": ckey,
+        "mono": ckey,
+        "colored_rs": colored_sums,
+        "classic_F_total": key + _F_SEARCH_PASSES * one,
+        "colored_F_total": ckey + _F_SEARCH_PASSES * colored_sums,
+        # the three key channels, max s, then both F_total searches
+        "report": key + 2 * ckey + one + _F_SEARCH_PASSES * (one + colored_sums),
+    }
+    if work not in passes:
+        raise ValueError(f"unknown exact work {work!r}")
+    return passes[work] * 2.0 ** (net.n - 30)
+
 
 # per-thread work buffer kept between calls (only small ones: see _Engine._buffer)
 _SPARE = threading.local()
