@@ -21,9 +21,16 @@ __all__ = [
     "brute_one_color_classic",
     "brute_violates",
     "brute_violates_labels",
+    "params_of",
 ]
 
 NOTIONS = ("classic_r", "classic_rs", "colored_rs", "colored_r", "mono")
+
+
+def params_of(notion: str, r: int, s: int) -> tuple[int | None, int | None]:
+    """``(r, s)`` as a notion takes them (``None`` where unused), for rescon's public calls,
+    which refuse a parameter the notion ignores."""
+    return (None if notion == "mono" else r), (s if notion.endswith("_rs") else None)
 
 
 class BruteGraph:

@@ -421,3 +421,35 @@ def test_classic_s_without_a_proven_max_r_says_why(monkeypatch):
     monkeypatch.setattr(api, "max_r", lambda *a, **k: Figure.exact(0))
     fig, r, notes = api._classic_s_figure(net, None, method="cpsat", time_limit=5)
     assert fig.unbounded and r == 0 and notes == [S_AT_R0_NOTE]
+
+
+@pytest.mark.parametrize(
+    "notion,r,s,name",
+    [("classic_r", 2, 2, "`s`"), ("colored_r", 2, 3, "`s`"), ("mono", 2, None, "`r`")],
+)
+def test_a_parameter_the_notion_does_not_use_is_refused(notion, r, s, name):
+    """is_robust and verify_certificate refuse an r or s the notion ignores, as the CLI
+    does, rather than answer another question: s=2 with "classic_r" would be plain
+    2-robustness to someone asking about (2, 2). The placeholder 1 passes (callers that
+    hand every notion the same (r, s))."""
+    G = _k5_colored()
+    assert api.is_robust(G, "classic_r", 2, 1, color_attr="kind").holds
+    assert api.is_robust(G, "mono", 1, 1, color_attr="kind").holds is False
+    with pytest.raises(GraphInputError, match=f"takes no {name}"):
+        api.is_robust(G, notion, r, s, color_attr="kind")
+    cert = Certificate.from_labels(["a"], ["b"])
+    with pytest.raises(GraphInputError, match=f"takes no {name}"):
+        api.verify_certificate(G, cert, notion, r, s, color_attr="kind")
+
+
+@pytest.mark.parametrize(
+    "cert", [("ab", ["c"]), {"S1": ["a"], "S2": "cd"}, ("a", "b"), (b"ab", ["c"])]
+)
+def test_a_certificate_set_given_as_a_string_is_refused(cert):
+    """A string is iterable, so ("ab", ["c"]) would have been the sets {a, b} and {c}: it
+    is refused, naming the set and how to write one node."""
+    G = nx.complete_graph(["a", "b", "c", "d", "ab"])
+    with pytest.raises(GraphInputError, match="not a string"):
+        api.verify_certificate(G, cert, "classic_r", 4)
+    # the label "ab" in a list is one node: ({ab, a}, {b, c, d}) breaks 4-robustness of K5
+    assert api.verify_certificate(G, (["ab", "a"], ["b", "c", "d"]), "classic_r", 4)

@@ -11,7 +11,7 @@ plain reading of the table of SPEC §2.
 from __future__ import annotations
 
 import networkx as nx
-from brute3n import NOTIONS, BruteGraph, brute_violates
+from brute3n import NOTIONS, BruteGraph, brute_violates, params_of
 from graph_strategies import colored_graphs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -39,7 +39,7 @@ def test_pair_violates_equals_the_brute_force_reading_on_arbitrary_pairs(data):
             for s in range(1, n + 2):
                 want = brute_violates(bg, bg.mask(S1), bg.mask(S2), notion, r, s)
                 assert pair_violates(in_nbrs, color, S1, S2, notion, r, s) == want, (notion, r, s)
-                assert verify_certificate(G, (S1, S2), notion, r, s) == want
+                assert verify_certificate(G, (S1, S2), notion, *params_of(notion, r, s)) == want
 
 
 def _path4():

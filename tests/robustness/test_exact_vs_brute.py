@@ -17,6 +17,7 @@ from brute3n import (
     brute_max_s,
     brute_one_color_classic,
     brute_violates_labels,
+    params_of,
 )
 from graph_strategies import colored_graphs
 from hypothesis import HealthCheck, given, settings
@@ -158,7 +159,7 @@ def test_is_robust_certificate_in_user_labels(G, notion, r, s):
     """is_robust answers with certificates in the user's (string) labels that the brute
     force confirms."""
     bg = BruteGraph(G)
-    res = is_robust(G, notion, r, s, method="exact")
+    res = is_robust(G, notion, *params_of(notion, r, s), method="exact")
     want, _ = brute_check(bg, notion, r, s)
     assert res.holds == want and res.proven and res.method == "exact"
     if not want:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import networkx as nx
 import pytest
+from brute3n import params_of
 from graph_strategies import colored_graphs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -132,7 +133,7 @@ def test_blocked_layout_settings_agree(block_bits, chunk, tile, G, data):
         exact.BLOCK_BITS, _kernels.CHUNK, _kernels.TILE = saved
     assert res.holds == want
     if not want:
-        assert verify_certificate(net, res.certificate, notion, r, s)
+        assert verify_certificate(net, res.certificate, notion, *params_of(notion, r, s))
     assert _values(rep) == _values(exact.report(net))
 
 

@@ -257,7 +257,7 @@ def is_robust(
         See :class:`~rescon.robustness.notions.Notion` and SPEC §2.
     r, s : int, optional
         Required where the notion uses them (``r`` for all but ``mono``, ``s`` for the
-        (r, s) notions); each must be >= 1.
+        (r, s) notions) and refused where it does not; each must be >= 1.
     method : {"auto", "exact", "cpsat", "milp", "heuristic"}
     time_limit : float, optional
         Seconds for time-limited backends (``holds=None`` if undecided).
@@ -287,7 +287,7 @@ def is_robust(
     net = network_of(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
     notion = parse_notion(notion)
-    r_, s_ = check_params(notion, r, s)
+    r_, s_ = check_params(notion, r, s, strict=True)
     backend = get_backend(method, net, time_limit=time_limit, work=notion.value)
     plan = _rescue(method, net, time_limit, notion.colored)
     if plan is None:
@@ -375,15 +375,28 @@ def _certificate_sets(certificate: Any) -> tuple[list, list]:
         return list(certificate.S1), list(certificate.S2)
     if isinstance(certificate, Mapping):
         try:
-            return list(certificate["S1"]), list(certificate["S2"])
+            S1, S2 = certificate["S1"], certificate["S2"]
         except KeyError:
             raise GraphInputError("a certificate mapping needs keys 'S1' and 'S2'") from None
+    else:
+        try:
+            S1, S2 = certificate
+        except (TypeError, ValueError):
+            raise GraphInputError(
+                "a certificate must be a Certificate, {'S1': [...], 'S2': [...]} or a pair of sets"
+            ) from None
+    for name, side in (("S1", S1), ("S2", S2)):
+        # a string is iterable, and would be read as a set of its characters
+        if isinstance(side, (str, bytes)):
+            raise GraphInputError(
+                f"a certificate's {name} must be a collection of node labels, not a string "
+                f"({side!r}); write [{side!r}] for one node"
+            )
     try:
-        S1, S2 = certificate
         return list(S1), list(S2)
-    except (TypeError, ValueError):
+    except TypeError:
         raise GraphInputError(
-            "a certificate must be a Certificate, {'S1': [...], 'S2': [...]} or a pair of sets"
+            "a certificate's S1 and S2 must be collections of node labels"
         ) from None
 
 
@@ -407,11 +420,12 @@ def verify_certificate(
     Raises
     ------
     GraphInputError
-        Empty or overlapping sets, unknown nodes, missing or bad r / s.
+        Empty or overlapping sets, a set given as a string, unknown nodes, missing, bad or
+        unused r / s.
     """
     net = network_of(G, color_attr=color_attr)
     notion = parse_notion(notion)
-    r_, s_ = check_params(notion, r, s)
+    r_, s_ = check_params(notion, r, s, strict=True)
     S1, S2 = _certificate_sets(certificate)
     in_nbrs, color = label_view(net)
     return pair_violates(in_nbrs, color, S1, S2, notion, r_, s_)

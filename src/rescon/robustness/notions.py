@@ -67,11 +67,21 @@ def parse_notion(notion: Notion | str) -> Notion:
         raise GraphInputError(f"unknown notion {notion!r}; valid notions: {valid}") from None
 
 
-def check_params(notion: Notion, r: Any, s: Any) -> tuple[int, int]:
-    """Validate ``r`` and ``s`` for a notion and return them as ints (unused ones as 1)."""
+def check_params(notion: Notion, r: Any, s: Any, *, strict: bool = False) -> tuple[int, int]:
+    """Validate ``r`` and ``s`` for a notion and return them as ints (unused ones as 1).
+
+    ``strict`` (the public entry points): refuse an ``r`` or ``s`` the notion does not use,
+    which would otherwise be dropped silently (``s=2`` with ``"classic_r"`` would answer
+    plain r-robustness to someone asking about (r, 2)); 1 passes, the placeholder of
+    callers that hand every notion the same (r, s)."""
     out = []
     for name, val, used in (("r", r, notion.uses_r), ("s", s, notion.uses_s)):
         if not used:
+            if strict and val is not None and not (type(val) is int and val == 1):
+                hint = " (use 'classic_rs' or 'colored_rs' for (r, s))" if name == "s" else ""
+                raise GraphInputError(
+                    f"notion {notion.value!r} takes no `{name}`, got {name}={val!r}{hint}"
+                )
             out.append(1)
             continue
         if val is None:
