@@ -453,3 +453,26 @@ def test_a_certificate_set_given_as_a_string_is_refused(cert):
         api.verify_certificate(G, cert, "classic_r", 4)
     # the label "ab" in a list is one node: ({ab, a}, {b, c, d}) breaks 4-robustness of K5
     assert api.verify_certificate(G, (["ab", "a"], ["b", "c", "d"]), "classic_r", 4)
+
+
+def test_auto_without_the_solvers_falls_back_to_the_exact_engine(monkeypatch):
+    """The backend modules import without their solvers, so "auto" asks for the solver
+    itself: without OR-Tools and HiGHS a sparse graph of 27-30 nodes goes to the exact
+    engine (it used to resolve to CP-SAT and then fail on the missing package), a dense one
+    keeps the exact engine whatever the time limit, and past 30 nodes the error names the
+    extra to install."""
+    import sys
+
+    for name in ("ortools", "ortools.sat", "ortools.sat.python", "ortools.sat.python.cp_model"):
+        monkeypatch.setitem(sys.modules, name, None)
+    monkeypatch.setitem(sys.modules, "highspy", None)
+    assert not api.backend_available("cpsat") and not api.backend_available("milp")
+    assert api.backend_available("exact") and api.backend_available("heuristic")
+    n = api.AUTO_EXACT_MAX_NODES + 1
+    sparse = as_network(nx.cycle_graph(n))
+    assert api.resolve_method("auto", sparse, time_limit=1.0) == "exact"
+    assert api.robustness_report(sparse, time_limit=1.0).method == "exact"
+    dense = as_network(nx.complete_graph(n))
+    assert api.resolve_method("auto", dense, time_limit=0.0) == "exact"
+    with pytest.raises(GraphInputError, match=r"rescon\[solvers\]"):
+        api.resolve_method("auto", as_network(nx.cycle_graph(exact.EXACT_MAX_NODES + 1)))

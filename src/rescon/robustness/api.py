@@ -53,7 +53,7 @@ from typing import Any
 
 from rescon import _interrupt
 from rescon._checks import check_bool
-from rescon.errors import GraphInputError, reraise_interrupt
+from rescon.errors import GraphInputError, require, reraise_interrupt
 from rescon.network import Network, network_of
 from rescon.robustness.notions import (
     Notion,
@@ -79,6 +79,7 @@ __all__ = [
     "METHODS",
     "RESCUE_SECONDS",
     "RESCUE_SHARE",
+    "backend_available",
     "f_local",
     "f_total",
     "figure_work",
@@ -145,10 +146,19 @@ def _import_backend(method: str) -> ModuleType:
         raise
 
 
-def _available(method: str) -> bool:
+#: backend -> the optional solver it needs (its modules import without it, and ask for it
+#: only when they solve)
+_SOLVERS = {"cpsat": "ortools.sat.python.cp_model", "milp": "highspy"}
+
+
+def backend_available(method: str) -> bool:
+    """Whether the backend ``method`` (a key of ``METHODS``) and the solver it needs can be
+    imported here (a solver older than rescon needs counts as missing)."""
     try:
         importlib.import_module(METHODS[method])
-    except ImportError as exc:
+        if method in _SOLVERS:
+            require(_SOLVERS[method], "solvers")
+    except ImportError as exc:  # MissingDependencyError included
         reraise_interrupt(exc)
         return False
     return True
@@ -177,8 +187,8 @@ def resolve_method(
         if net.n > EXACT_MAX_NODES:
             return "milp"
         slow = time_limit is not None and estimated_seconds(net, work) > time_limit
-        return "milp" if slow and _available("milp") else "exact"
-    if _available("cpsat"):
+        return "milp" if slow and backend_available("milp") else "exact"
+    if backend_available("cpsat"):
         return "cpsat"
     if net.n <= EXACT_MAX_NODES:
         return "exact"
