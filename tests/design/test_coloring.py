@@ -517,3 +517,44 @@ def test_fig3c_reaches_colored_r5_with_three_colors():
     res = design_coloring(g, 3, "r=5", seed=0)
     assert res.feasible is True and res.proven_optimal
     assert brute_holds(res.network, Notion.COLORED_R, 5)
+
+
+def test_a_check_the_exact_engine_cannot_finish_in_time_goes_to_an_integer_program(
+    monkeypatch,
+):
+    """Within the exact engine's size but not its time, the design checks take HiGHS on
+    dense graphs (where CP-SAT proves little) and CP-SAT on sparse ones, and answer as the
+    exact engine does; past its size "auto". The exact passes are estimated slow here so
+    that a 12-node graph takes that path."""
+    import rescon.robustness.api as api
+    from rescon.design import _engine
+    from rescon.robustness import exact
+
+    monkeypatch.setattr(
+        exact, "PASS_SECONDS_AT_30", dict.fromkeys(("key", "colored_key", "sum"), 1e12)
+    )
+    used = []
+    real = api.is_robust
+
+    def spy(*a, method="auto", **k):
+        used.append(method)
+        return real(*a, method=method, **k)
+
+    monkeypatch.setattr(api, "is_robust", spy)
+    dense = nx.gnp_random_graph(12, 0.8, seed=7)
+    nx.set_node_attributes(dense, {v: v % 5 for v in dense}, "color")
+    sparse = nx.circulant_graph(12, [1, 2])
+    nx.set_node_attributes(sparse, {v: v % 3 for v in sparse}, "color")
+    for G, want in ((dense, "milp"), (sparse, "cpsat")):
+        net = as_network(G)
+        for notion, r, s in [
+            (Notion.CLASSIC_RS, 3, 2),
+            (Notion.COLORED_R, 4, 1),
+            (Notion.MONO, 1, 1),
+        ]:
+            used.clear()
+            holds, pair, proven = _engine.check(net, notion, r, s, time_limit=30)
+            assert used == [want], (want, notion)
+            assert proven and holds == exact.exact_check(net, notion, r, s)[0], (want, notion)
+            assert (pair is None) == holds
+    assert _engine._solver_for(as_network(nx.cycle_graph(exact.EXACT_MAX_NODES + 1))) == "auto"

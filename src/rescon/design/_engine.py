@@ -1,8 +1,9 @@
 """The robustness checks the design code needs, on already-normalised networks.
 
 Thin layer over :mod:`rescon.robustness.exact` (``exact_check``) for graphs the exact engine
-takes in the time given, and over :func:`rescon.robustness.api.is_robust` otherwise (CP-SAT
-within the exact engine's size, "auto" beyond it). Every design algorithm goes through
+takes in the time given (:func:`rescon.robustness.exact.estimated_seconds`), and over
+:func:`rescon.robustness.api.is_robust` otherwise (HiGHS on dense graphs and CP-SAT on the
+others within the exact engine's size, "auto" beyond it). Every design algorithm goes through
 :func:`check` so the dispatch on size and time lives in one place.
 """
 
@@ -50,10 +51,7 @@ def check(
         return bool(holds), pair, True
     from rescon.robustness.api import is_robust
 
-    # within the exact engine's reach but not its time: CP-SAT, which keeps to the limit
-    # (an exact check cannot be cut short: at n = 30 a design with a 15 s limit ran 142 s)
-    method = "auto" if net.n > exact_limit() or not _has_cpsat() else "cpsat"
-    res = is_robust(net, notion, r, s, method=method, time_limit=time_limit)
+    res = is_robust(net, notion, r, s, method=_solver_for(net), time_limit=time_limit)
     if res.certificate is not None:
         pair = (net.indices_of(res.certificate.S1), net.indices_of(res.certificate.S2))
         return False, pair, True
@@ -66,12 +64,20 @@ def _exact_seconds(net: Network, work: str) -> float:
     return estimated_seconds(net, work)
 
 
-def _has_cpsat() -> bool:
-    try:
-        import ortools.sat.python.cp_model  # noqa: F401
-    except ImportError:
-        return False
-    return True
+def _solver_for(net: Network) -> str:
+    """The method for a question the exact engine cannot finish in the time left: "auto"
+    past its size; within it an integer program, which keeps to the limit (an exact check
+    cannot be cut short: at n = 30 a design with a 15 s limit ran 142 s), HiGHS on dense
+    graphs, where CP-SAT proves little (see :mod:`rescon.robustness.api`), else CP-SAT;
+    "auto" (the exact engine) when neither solver is installed."""
+    from rescon.robustness.api import backend_available, is_dense
+
+    if net.n > exact_limit():
+        return "auto"
+    for method in ("milp", "cpsat") if is_dense(net) else ("cpsat",):
+        if backend_available(method):
+            return method
+    return "auto"
 
 
 def colored_r(net: Network, *, deadline: float | None = None) -> tuple[int | None, bool]:
@@ -88,8 +94,7 @@ def colored_r(net: Network, *, deadline: float | None = None) -> tuple[int | Non
         return exact.r_figure(net, colored=True).value, True
     from rescon.robustness.api import max_r
 
-    method = "auto" if net.n > exact_limit() or not _has_cpsat() else "cpsat"
-    fig = max_r(net, colored=True, method=method, time_limit=left)
+    fig = max_r(net, colored=True, method=_solver_for(net), time_limit=left)
     return (fig.value, True) if fig.proven else (None, False)
 
 
