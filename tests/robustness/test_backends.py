@@ -489,6 +489,60 @@ def test_intensify_first_stops_at_the_first_better_pair():
     assert pair_violates_idx(gd, found[0], Notion.CLASSIC_R, b + 1, 1)
 
 
+def test_intensify_sizes_each_run_to_the_time_left(monkeypatch):
+    """A search run cannot be cut short, so each is sized to the time left: with a 1 s
+    budget no annealer run gets more moves, and no tabu run more iterations, than the slow
+    speed guesses allow in 1 s, fewer than full runs (which took about 1 s each at n = 200
+    and made a 2 s report take 3.9 s). The kernels are wrapped to record their arguments."""
+    import networkx as nx
+    import numpy as np
+
+    from rescon.robustness import _heuristic_kernels as k
+    from rescon.robustness._ip_common import GraphData
+
+    G = nx.random_regular_graph(10, 200, seed=1)
+    gd = GraphData.of(as_network(G))
+    A = np.zeros(200, dtype=bool)
+    A[0] = True
+    runs: dict[str, list[int]] = {"anneal": [], "tabu": []}
+
+    def wrap(name, kernel, pos):
+        def run(*a):
+            runs[name].append(a[pos])
+            return kernel(*a)
+
+        return run
+
+    # (indptr, indices, optr, oidx, side, t, iters/moves, ...)
+    monkeypatch.setattr(k, "anneal_three", wrap("anneal", k.anneal_three, 6))
+    monkeypatch.setattr(k, "tabu_three", wrap("tabu", k.tabu_three, 6))
+    monkeypatch.setattr(k, "tabu_partition", wrap("tabu", k.tabu_partition, 6))
+    budget = 1.0
+    heuristic.intensify_classic_r(gd, [(A, ~A)], budget=0.01, seed=3)  # loads the kernels
+    runs["tabu"].clear()
+    heuristic.intensify_classic_r(gd, [(A, ~A)], budget=budget, seed=3)
+    assert runs["tabu"], "no tabu run"
+    work = gd.n + len(gd.indices)
+    # the first run by the guess; later ones by measured rates, within the time left
+    assert runs["tabu"][0] <= max(200, heuristic._TABU_VISITS_PER_S * budget / work)
+    assert runs["tabu"][0] < heuristic._tabu_iters(gd, 20000)
+    # with time to spare the runs keep their full length
+    runs["tabu"].clear()
+    heuristic.intensify_classic_r(gd, [(A, ~A)], budget=30.0, first=True, seed=3)
+    assert runs["tabu"][0] == heuristic._tabu_iters(gd, 20000)
+    # the annealer, which takes most turns after the first quarter of the budget: the
+    # tabu searches are replaced by ones that give up at once, so that it gets its turn
+    def give_up(*a):
+        return 1 << 60, a[4].copy()
+
+    monkeypatch.setattr(k, "tabu_three", give_up)
+    monkeypatch.setattr(k, "tabu_partition", give_up)
+    heuristic.intensify_classic_r(gd, [(A, ~A)], budget=budget, seed=4)
+    assert runs["anneal"], "no annealer run"
+    assert runs["anneal"][0] <= heuristic._ANNEAL_MOVES_PER_S * budget
+    assert all(m < 50_000 * 200 for m in runs["anneal"])
+
+
 def test_a_failed_proof_from_below_searches_pairs_once_more():
     """When the proof at the top and then the first proof from below fail, the figure
     search runs the pair search again, and a pair from that second run sets the bound.

@@ -57,6 +57,14 @@ _PEEL_CODE = {Notion.CLASSIC_R: 0, Notion.COLORED_R: 1, Notion.MONO: 2}
 #: each made the pair search quadratic (about 11 s a call at n = 3000)
 _TABU_WORK = 10**8
 
+#: Slow guesses of the kernels' speed, which size the first runs of a search with little
+#: time left (a run cannot be cut short: a 2 s heuristic report of a random 10-regular
+#: graph, n = 200, took 3.9 s with full runs); later runs use the fastest rate measured.
+#: At n = 200 the annealer makes about 1.3e7 moves a second alone and 4-5e6 on a loaded
+#: machine; the slower tabu search visits 2.6-6e7 nodes and edges a second loaded.
+_ANNEAL_MOVES_PER_S = 3e6
+_TABU_VISITS_PER_S = 1.5e7
+
 
 def _k():
     from rescon.robustness import _heuristic_kernels as k
@@ -301,6 +309,8 @@ def intensify_classic_r(
     moves_per_s = 0.0
     adj = (gd.indptr, gd.indices, gd.optr, gd.oidx)
     tabu_iters = _tabu_iters(gd, 20000)
+    work_per_iter = gd.n + len(gd.indices)
+    iters_per_s = [0.0, 0.0]  # the fastest seen of each tabu search
     while best_b >= max(1, down_to) and time.perf_counter() < t_end and not _interrupt.requested():
         t = best_b - 1
         annealing = time.perf_counter() >= anneal_from and (rep + arep) % _TABU_EVERY != 0
@@ -308,11 +318,11 @@ def intensify_classic_r(
             arep += 1
             fresh = rng.integers(1, 3, size=n).astype(np.int64)
             start = starts[0].copy() if arep == 1 else fresh
-            moves = min(50_000 * n, 20_000_000)
-            if moves_per_s > 0:
-                # a run is not interrupted: the last one gets only the moves that fit
-                left = t_end - time.perf_counter()
-                moves = max(1000, min(moves, int(moves_per_s * left)))
+            # a run is not interrupted: each gets only the moves that fit in the time left,
+            # at the fastest rate seen, or before any at a slow guess
+            left = t_end - time.perf_counter()
+            rate = moves_per_s if moves_per_s > 0 else _ANNEAL_MOVES_PER_S
+            moves = max(1000, min(50_000 * n, 20_000_000, int(rate * left)))
             t_run = time.perf_counter()
             _, side = k.anneal_three(
                 *adj, start, t, moves, seed + arep, (0.6, 0.8)[arep % 2], 0.05, n // 5
@@ -325,11 +335,20 @@ def intensify_classic_r(
                 flip = (rng.random(n) < 0.05) & (start > 0)
                 start[flip] = 3 - start[flip]
             rep += 1
-            if rep % 2:
-                _, side = k.tabu_three(*adj, start, t, tabu_iters, seed + rep, (4, 7, 12)[rep % 3])
+            kind = rep % 2  # 1: tabu_three, 0: tabu_partition
+            # nor is a tabu run: at most the iterations that fit in the time left
+            left = t_end - time.perf_counter()
+            rate = iters_per_s[kind] or _TABU_VISITS_PER_S / work_per_iter
+            iters = max(200, min(tabu_iters, int(rate * left)))
+            t_run = time.perf_counter()
+            if kind:
+                _, side = k.tabu_three(*adj, start, t, iters, seed + rep, (4, 7, 12)[rep % 3])
             else:
                 start = np.where(start == 0, base, start)
-                _, side = k.tabu_partition(*adj, start, t, tabu_iters, seed + rep, max(3, n // 15))
+                _, side = k.tabu_partition(*adj, start, t, iters, seed + rep, max(3, n // 15))
+            iters_per_s[kind] = max(
+                iters_per_s[kind], iters / max(1e-6, time.perf_counter() - t_run)
+            )
         ps = k.peel(*adj, gd.colors, nc, side, 0, t + 1)
         if (ps == 1).any() and (ps == 2).any():
             pair = _pair(ps)
