@@ -113,7 +113,11 @@ def test_a_report_taken_to_milp_has_the_exact_classic_passes_finish_it(small_aut
     rep = api.robustness_report(G, time_limit=30)
     ref = api.robustness_report(G, method="exact")
     assert rep.method == "milp+exact"
-    assert any("exact engine took over" in x for x in rep.notes)
+    (note,) = [x for x in rep.notes if "exact engine took over" in x]
+    # the note names only what the exact engine proved (a colored figure whose bound a
+    # classic one raised stays open, and unnamed)
+    named = note.split(": ", 1)[1].split(", ")
+    assert named and all(getattr(rep, x.replace(".", "_", 1)).proven for x in named), note
     for name in ("classic_r", "classic_s", "classic_F_total", "classic_F_local"):
         fig, want = getattr(rep, name), getattr(ref, name)
         assert (fig.value, fig.proven) == (want.value, want.proven), name

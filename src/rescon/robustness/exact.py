@@ -792,12 +792,16 @@ def finish_report(
 
     figs = {k: getattr(rep, k) for k in (*_CLASSIC, *_COLORED)}
     mono = rep.monochromatic_robust
-    finished: list[str] = []
+    finished: list[str] = []  # proven here
+    changed = False  # a figure proven or a bound moved here
 
     def put(name: str, fig: Figure) -> None:
-        if not figs[name].proven:
+        nonlocal changed
+        was = figs[name]
+        figs[name] = tighter(was, fig, name)
+        changed = changed or figs[name] != was
+        if not was.proven and figs[name].proven:
             finished.append(name)
-        figs[name] = tighter(figs[name], fig, name)
 
     eng = _Engine(net, progress=progress)
     if net.n >= 2 and any(not figs[k].proven for k in _CLASSIC) and not stop():
@@ -848,7 +852,7 @@ def finish_report(
         notes.append(S_WITHOUT_R_NOTE)
     if finished:
         notes.append(
-            f"the exact engine took over what {rep.method} left open: "
+            f"the exact engine took over what {rep.method} left open and proved: "
             + ", ".join(k.replace("_", ".", 1) for k in finished)
         )
     if not all(f.proven for f in figs.values()):
@@ -857,7 +861,7 @@ def finish_report(
     return dataclasses.replace(
         rep,
         monochromatic_robust=mono,
-        method=f"{rep.method}+exact" if finished else rep.method,
+        method=f"{rep.method}+exact" if changed or mono != rep.monochromatic_robust else rep.method,
         seconds=rep.seconds + time.perf_counter() - t0,
         notes=tuple(notes),
         **figs,
