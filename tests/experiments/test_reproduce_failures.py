@@ -61,6 +61,7 @@ def test_cli_exits_1_when_a_claim_fails(tmp_path, capsys, fig3a_too_robust):
 class _Grown:
     def __init__(self, network):
         self.network = network
+        self.details = {"steps": []}
 
 
 def test_thm2_growth_that_loses_robustness_is_reported_failed(tmp_path, monkeypatch):
@@ -273,3 +274,27 @@ def test_reproduce_without_matplotlib_fails_before_writing(tmp_path, capsys, mon
     err = capsys.readouterr().err
     assert code == 2 and "optional dependency 'matplotlib' is missing" in err
     assert not out.exists()
+
+
+def test_theorem1_rows_take_only_graphs_where_the_coloring_matters(tmp_path):
+    """The convergence rows of Theorem 1 test the paper's addition, not LeBlanc's classic
+    theorem: every graph has F >= 2 above its classic figure (at F = 1 RCP-C is W-MSR), and
+    every necessity case uses at least one malicious node (a pair with no valid node stops
+    any algorithm without an attacker)."""
+    from rescon.robustness.api import f_local, f_total
+
+    report = rp.reproduce(
+        tmp_path, quick=True, progress=False, only=["thm1a-sufficiency", "thm1b", "thm1a-necessity"]
+    )
+    for key, figure in (("thm1a-sufficiency", f_total), ("thm1b", f_local)):
+        c = report[key]
+        assert c.ok and c.graphs
+        for name in c.graphs:
+            G = nx.read_graphml(tmp_path / name)
+            colored, classic = figure(G, colored=True), figure(G)
+            # unbounded: the row runs F = min(3, largest class) (F_total) or 2 (F_local)
+            top = min(3, as_network(G).largest_class) if figure is f_total else 2
+            F = top if colored.unbounded else colored.value
+            assert F >= 2 and classic.value < F, (key, name, colored, classic)
+    cases = report["thm1a-necessity"].details["cases"]
+    assert cases and all(1 <= len(c["adversaries"]) <= c["F"] for c in cases)

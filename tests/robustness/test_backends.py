@@ -530,6 +530,7 @@ def test_intensify_sizes_each_run_to_the_time_left(monkeypatch):
     runs["tabu"].clear()
     heuristic.intensify_classic_r(gd, [(A, ~A)], budget=30.0, first=True, seed=3)
     assert runs["tabu"][0] == heuristic._tabu_iters(gd, 20000)
+
     # the annealer, which takes most turns after the first quarter of the budget: the
     # tabu searches are replaced by ones that give up at once, so that it gets its turn
     def give_up(*a):

@@ -14,9 +14,12 @@ key                     what is checked
 ``fig6-total``          W-MSR (F = 3) blocked by three malicious nodes on Fig. 3(a)'s graph;
                         RCP-C reaches consensus with the same attack and others
 ``fig6-local``          the same, F-local with F = 2 and nodes 2, 3 on Fig. 3(c)'s graph
-``thm1a-sufficiency``   RCP-C converges on random (F+1,F+1)-robust-with-coloring graphs
-``thm1a-necessity``     the certificate attack stops RCP-C on graphs that are not
-``thm1b``               F-local: RCP-C converges on (2F+1)-robust-with-coloring graphs
+``thm1a-sufficiency``   RCP-C converges on random (F+1,F+1)-robust-with-coloring graphs,
+                        F >= 2 above the classic F_total (where the coloring matters)
+``thm1a-necessity``     the certificate attack (at least one malicious node) stops RCP-C
+                        on graphs that are not
+``thm1b``               F-local: RCP-C converges on (2F+1)-robust-with-coloring graphs,
+                        F >= 2 above the classic F_local
 ``thm2``                Theorem 2 growth (all rules) verified by the engine
 ``thm3``                mono-chromatic robust growth, then a whole color class attacks
 ``thm4-lower``          no coloring with <= 4 colors is mono-chromatic robust (exhaustive)
@@ -43,6 +46,7 @@ import json
 import re
 import sys
 import time
+from collections import Counter
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import partial
@@ -775,6 +779,10 @@ def _rcpc_run(net: Network, F: int, adversaries, model: str, attack, seed):
     )
 
 
+def _counts_text(by_F: Mapping[int, int]) -> str:
+    return ", ".join(f"F = {F}: {k}" for F, k in sorted(by_F.items()))
+
+
 def _random_colored(rng: np.random.Generator, n: int, p: float, k: int = 3) -> Network:
     g = nx.gnp_random_graph(n, p, seed=int(rng.integers(2**31)))
     cols = rng.integers(k, size=n)
@@ -796,13 +804,17 @@ def _thm1a_sufficiency(ctx: _Ctx) -> list[Claim]:
     graphs: list[str] = []
     runs = good = blocked = tried = 0
     worst_step = 0
-    while len(graphs) < want and tried < 400:
+    by_F: Counter[int] = Counter()
+    while len(graphs) < want and tried < 1000:
         tried += 1
-        net = _random_colored(rng, int(rng.integers(8, 11)), float(rng.uniform(0.3, 0.6)))
+        net = _random_colored(rng, int(rng.integers(8, 12)), float(rng.uniform(0.3, 0.7)))
         fig = f_total(net, colored=True, method="exact")
         F = fig.value if not fig.unbounded else min(3, net.largest_class)
-        if F is None or F < 1:
+        # only graphs where the coloring matters: beyond the classic F_total, W-MSR's,
+        # which LeBlanc's theorem covers (at F = 1 RCP-C is W-MSR: one value is dropped)
+        if F is None or F < 2 or f_total(net, method="exact").value >= F:
             continue
+        by_F[F] += 1
         sizes = net.color_class_sizes()
         big = [c for c in range(net.n_colors) if sizes[c] >= F] or [int(np.argmax(sizes))]
         graphs.append(ctx.graph(f"thm1a_robust_{len(graphs):02d}", net))
@@ -821,8 +833,10 @@ def _thm1a_sufficiency(ctx: _Ctx) -> list[Claim]:
                     worst_step = max(worst_step, int(res.agreement_step or 0))
     ok = runs > 0 and good == runs and blocked == 0 and len(graphs) == want
     measured = (
-        f"{len(graphs)} random colored graphs (8-10 nodes, 3 colors) with colored "
-        f"F_total = F >= 1 (exact engine); 2 random one-color adversary sets of size "
+        f"{len(graphs)} random colored graphs (8-11 nodes, 3 colors) where the coloring "
+        f"matters: colored F_total = F >= 2 (exact engine; F = min(3, largest color class) "
+        f"where it is unbounded) above the classic F_total, so W-MSR's theorem does not "
+        f"cover F ({_counts_text(by_F)}); 2 random one-color adversary sets of size "
         f"<= F each; {len(attacks)} attacks ({', '.join(a.split(':')[0] for a in attacks)}). "
         f"RCP-C reached agreement (spread <= 1e-6) with safety in {good}/{runs} runs "
         f"(slowest: step {worst_step}); a blocking pair existed for {blocked} of the "
@@ -845,6 +859,7 @@ def _thm1a_sufficiency(ctx: _Ctx) -> list[Claim]:
                 "agreed": good,
                 "blocked_sets": blocked,
                 "slowest_step": worst_step,
+                "graphs_by_F": {str(k): v for k, v in sorted(by_F.items())},
             },
             seconds=time.perf_counter() - t0,
         )
@@ -861,16 +876,20 @@ def _thm1a_necessity(ctx: _Ctx) -> list[Claim]:
     graphs: list[str] = []
     details: list[dict[str, Any]] = []
     stuck = tried = 0
-    while len(graphs) < want and tried < 400:
+    by_F: Counter[int] = Counter()
+    while len(graphs) < want and tried < 1000:
         tried += 1
-        net = _random_colored(rng, int(rng.integers(7, 11)), float(rng.uniform(0.2, 0.5)))
+        net = _random_colored(rng, int(rng.integers(7, 12)), float(rng.uniform(0.3, 0.7)))
         fig = f_total(net, colored=True, method="exact")
         if fig.unbounded or fig.value is None:
             continue
         F = max(fig.value + 1, 0)
         wc = worst_case_attack(net, F, algorithm="rcpc")
-        if wc is None:
+        # only attacks with malicious nodes: a pair with no valid node at all (F = 0, a
+        # disconnected graph) stops any algorithm without an attacker
+        if wc is None or not wc.adversaries:
             continue
+        by_F[F] += 1
         res = wc.simulate(net, steps=300, tol=1e-6)
         held = (not res.agreement) and res.final_spread >= (wc.b - wc.a) - 1e-12
         stuck += held
@@ -886,10 +905,11 @@ def _thm1a_necessity(ctx: _Ctx) -> list[Claim]:
         )
     ok = len(graphs) == want and stuck == want
     measured = (
-        f"{len(graphs)} random colored graphs (7-10 nodes) that are not (F+1,F+1)-robust "
-        f"with coloring at F = colored F_total + 1; the worst-case attack built from the "
-        f"engine's certificate (valid nodes of S1 ∪ S2 malicious, one color, <= F) kept "
-        f"the spread at b - a = 1 for 300 steps in {stuck}/{len(graphs)} cases."
+        f"{len(graphs)} random colored graphs (7-11 nodes) that are not (F+1,F+1)-robust "
+        f"with coloring at F = colored F_total + 1 ({_counts_text(by_F)}); the worst-case "
+        f"attack built from the engine's certificate (valid nodes of S1 ∪ S2 malicious, "
+        f"one color, 1 to F of them) kept the spread at b - a = 1 for 300 steps in "
+        f"{stuck}/{len(graphs)} cases."
     )
     return [
         Claim(
@@ -902,7 +922,7 @@ def _thm1a_necessity(ctx: _Ctx) -> list[Claim]:
             measured,
             ok,
             graphs=tuple(graphs),
-            details={"cases": details},
+            details={"cases": details, "graphs_by_F": {str(k): v for k, v in sorted(by_F.items())}},
             seconds=time.perf_counter() - t0,
         )
     ]
@@ -917,13 +937,16 @@ def _thm1b(ctx: _Ctx) -> list[Claim]:
     attacks = _RCPC_ATTACKS[:2] if ctx.quick else _RCPC_ATTACKS[:4]
     graphs: list[str] = []
     runs = good = tried = 0
-    while len(graphs) < want and tried < 400:
+    by_F: Counter[int] = Counter()
+    while len(graphs) < want and tried < 1000:
         tried += 1
-        net = _random_colored(rng, int(rng.integers(9, 12)), float(rng.uniform(0.35, 0.6)))
+        net = _random_colored(rng, int(rng.integers(10, 13)), float(rng.uniform(0.5, 0.8)))
         fig = f_local(net, colored=True, method="exact")
         F = fig.value if not fig.unbounded else 2
-        if F is None or F < 1:
+        # only graphs where the coloring matters (colored F_local above the classic one)
+        if F is None or F < 2 or f_local(net, method="exact").value >= F:
             continue
+        by_F[F] += 1
         graphs.append(ctx.graph(f"thm1b_{len(graphs):02d}", net))
         # F-local: a color class, thinned until no normal node hears more than F of it
         c = int(rng.integers(net.n_colors))
@@ -945,7 +968,8 @@ def _thm1b(ctx: _Ctx) -> list[Claim]:
             good += res.agreement and res.safety_held
     ok = runs > 0 and good == runs and len(graphs) == want
     measured = (
-        f"{len(graphs)} random colored graphs (9-11 nodes) with colored F_local = F >= 1; "
+        f"{len(graphs)} random colored graphs (10-12 nodes) where the coloring matters: "
+        f"colored F_local = F >= 2 above the classic F_local ({_counts_text(by_F)}); "
         f"adversaries: a color class thinned to meet F-local; {len(attacks)} attacks. "
         f"RCP-C reached agreement with safety in {good}/{runs} runs."
     )
@@ -960,7 +984,11 @@ def _thm1b(ctx: _Ctx) -> list[Claim]:
             measured,
             ok,
             graphs=tuple(graphs),
-            details={"runs": runs, "agreed": good},
+            details={
+                "runs": runs,
+                "agreed": good,
+                "graphs_by_F": {str(k): v for k, v in sorted(by_F.items())},
+            },
             seconds=time.perf_counter() - t0,
         )
     ]
@@ -973,8 +1001,9 @@ def _thm2(ctx: _Ctx) -> list[Claim]:
 
     t0 = time.perf_counter()
     seeds = range(1) if ctx.quick else range(4)
-    # grown past the smallest start graph the design module verifies for each target
-    # (7, 13 and 19 nodes for (2,2), (3,3), (4,4); 5 and 9 for r = 3, 5)
+    # grown to `extra` nodes past rule (i)'s start graph (7, 13 and 19 nodes for (2,2),
+    # (3,3), (4,4); 5 and 9 for r = 3, 5); each rule starts from the smallest complete
+    # graph it allows, so the other rules add more nodes (K3 for rule iii: 23 at (4,4))
     extra = 4 if ctx.quick else 7
     jobs: list[tuple[str, Callable[[], Any], tuple[str, int, int]]] = []
     for (r, s), start in (((2, 2), 7), ((3, 3), 13), ((4, 4), 19)):
@@ -1001,8 +1030,12 @@ def _thm2(ctx: _Ctx) -> list[Claim]:
     failed: list[str] = []
     good = 0
     sample = None
+    sizes: list[int] = []
+    added: list[int] = []
     for name, make, (notion, r, s) in jobs:
         c = make()
+        sizes.append(c.network.n)
+        added.append(len(c.details["steps"]))
         res = _check(c.network, notion, r, s)
         good += bool(res.holds)
         if not res.holds:
@@ -1019,8 +1052,9 @@ def _thm2(ctx: _Ctx) -> list[Claim]:
         )
     ok = good == len(jobs)
     measured = (
-        f"{len(jobs)} graphs grown by {extra} nodes past the start graph, 3 colors: "
-        f"(r,s) in "
+        f"{len(jobs)} graphs of {min(sizes)}-{max(sizes)} nodes, each grown by its rule "
+        f"from the smallest complete graph the rule allows ({min(added)}-{max(added)} "
+        f"nodes added), 3 colors: (r,s) in "
         f"{{(2,2),(3,3),(4,4)}} x rules i, ii, iii, mixed, and r in {{3,5}} (r-robust "
         f"with coloring) x rules i, iii, mixed; {len(list(seeds))} seed(s) each. The exact "
         f"engine verified the target on {good}/{len(jobs)}"
@@ -1135,7 +1169,6 @@ def _integer_partitions(n: int, kmax: int) -> Iterable[tuple[int, ...]]:
 
 
 def _thm4_lower(ctx: _Ctx) -> list[Claim]:
-    from rescon.design import design_coloring, f_elemental_graph
     from rescon.robustness.exact import exact_check
 
     t0 = time.perf_counter()
@@ -1161,15 +1194,8 @@ def _thm4_lower(ctx: _Ctx) -> list[Claim]:
             cnt += 1
             mono += bool(holds)
         exhaustive.append((name, net.n, cnt, mono))
-    felem = f_elemental_graph(3)
-    proof = design_coloring(felem.network, 4, "mono", method="exact")
-    graphs.append(ctx.graph("thm4_f_elemental_F3", felem.network))
-    ok = (
-        complete_mono == 0
-        and all(m == 0 for *_, m in exhaustive)
-        and proof.feasible is False
-        and proof.proven_optimal
-    )
+    # (design_coloring's "no 4-coloring" answer is not evidence here: it cites Theorem 4)
+    ok = complete_mono == 0 and all(m == 0 for *_, m in exhaustive)
     ex_text = "; ".join(
         f"Fig. {nm[3:]}'s graph ({n} nodes): all {cnt} colorings with <= 4 colors "
         f"(up to renaming), {m} mono-chromatic robust"
@@ -1179,10 +1205,7 @@ def _thm4_lower(ctx: _Ctx) -> list[Claim]:
         f"K_n for n = 5..{n_max}, every coloring with <= 4 colors (up to symmetry, "
         f"{complete_checked} colorings): {complete_mono} mono-chromatic robust. Since "
         f"adding edges never breaks mono-chromatic robustness, this covers every graph "
-        f"with <= {n_max} nodes. {ex_text}. design_coloring(F-elemental F=3, 4 colors, "
-        f"mono): feasible = {proof.feasible}, proven = {_yn(proof.proven_optimal)}"
-        + (f" ({proof.reason})" if getattr(proof, "reason", None) else "")
-        + "."
+        f"with <= {n_max} nodes. {ex_text}."
     )
     return [
         Claim(
@@ -1196,7 +1219,6 @@ def _thm4_lower(ctx: _Ctx) -> list[Claim]:
                 "complete_checked": complete_checked,
                 "complete_mono": complete_mono,
                 "exhaustive": [list(e) for e in exhaustive],
-                "design_feasible": proof.feasible,
             },
             seconds=time.perf_counter() - t0,
         )
