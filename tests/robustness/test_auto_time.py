@@ -1,8 +1,9 @@
 """``method="auto"`` with a time limit on dense graphs within the exact engine's reach.
 
 The exact engine cannot be cut short, so where its estimated seconds
-(:func:`rescon.robustness.exact.estimated_seconds`) exceed the limit, "auto" takes HiGHS,
-and a report lets the exact classic passes finish what HiGHS leaves open when one fits.
+(:func:`rescon.robustness.exact.estimated_seconds`) exceed the limit, "auto" takes an
+integer program (HiGHS for classic questions, CP-SAT for colored ones and reports), and a
+report lets the exact classic passes finish what CP-SAT leaves open when one fits.
 The behavioural tests shrink the auto limit and inflate the estimate (monkeypatch), so that
 small graphs take that path; their answers are compared with the exact engine's (which
 test_exact_vs_brute.py checks against brute force).
@@ -18,6 +19,7 @@ from rescon.network import as_network
 from rescon.robustness import api, exact
 
 pytest.importorskip("highspy")
+pytest.importorskip("ortools")
 
 WORKS = ("classic_r", "classic_rs", "colored_r", "colored_rs", "mono")
 
@@ -47,22 +49,27 @@ def test_the_estimate_orders_the_work_as_the_passes_do():
         exact.estimated_seconds(net6, "colored_s")
 
 
-def test_auto_takes_milp_where_the_exact_engine_would_overrun_the_limit():
+def _solver(work: str) -> str:
+    return "milp" if work.startswith("classic") else "cpsat"
+
+
+def test_auto_takes_an_integer_program_where_the_exact_engine_would_overrun_the_limit():
     """On a dense graph of AUTO_EXACT_MAX_NODES + 1 nodes "auto" stays exact without a limit
-    or with one the estimate fits, and takes MILP for a shorter one, question by question:
-    a limit between the classic and the colored estimates keeps the classic checks exact."""
+    or with one the estimate fits, and takes HiGHS (classic) or CP-SAT (colored, reports)
+    for a shorter one, question by question: a limit between the classic and the colored
+    estimates keeps the classic checks exact."""
     net = as_network(_dense(api.AUTO_EXACT_MAX_NODES + 1, 6, 2))
     assert api.is_dense(net)
     for work in (*WORKS, "report"):
         est = exact.estimated_seconds(net, work)
         assert api.resolve_method("auto", net, work=work) == "exact"
         assert api.resolve_method("auto", net, time_limit=est, work=work) == "exact"
-        assert api.resolve_method("auto", net, time_limit=est / 2, work=work) == "milp"
+        assert api.resolve_method("auto", net, time_limit=est / 2, work=work) == _solver(work)
     mid = (exact.estimated_seconds(net, "classic_r") + exact.estimated_seconds(net, "mono")) / 2
     assert api.resolve_method("auto", net, time_limit=mid, work="classic_r") == "exact"
-    assert api.resolve_method("auto", net, time_limit=mid, work="mono") == "milp"
+    assert api.resolve_method("auto", net, time_limit=mid, work="mono") == "cpsat"
     # the default work is the report, the dearest
-    assert api.resolve_method("auto", net, time_limit=mid) == "milp"
+    assert api.resolve_method("auto", net, time_limit=mid) == "cpsat"
     # only "auto" is steered; a sparse graph keeps CP-SAT, a small one the exact engine
     assert api.resolve_method("exact", net, time_limit=0.0) == "exact"
     assert api.resolve_method("auto", as_network(nx.cycle_graph(net.n)), time_limit=0.0) == "cpsat"
@@ -79,9 +86,9 @@ def small_auto(monkeypatch):
 
 
 @pytest.mark.parametrize("seed", [3, 4])
-def test_checks_and_figures_taken_to_milp_agree_with_the_exact_engine(small_auto, seed):
-    """Steered to MILP by the time limit, every check and figure says what the exact engine
-    says (14 nodes, 5 colors: MILP decides them all well within 30 s)."""
+def test_checks_and_figures_taken_to_a_solver_agree_with_the_exact_engine(small_auto, seed):
+    """Steered to an integer program by the time limit, every check and figure says what
+    the exact engine says (14 nodes, 5 colors: decided well within 30 s)."""
     G = _dense(14, 5, seed)
     for notion, r, s in [
         ("classic_r", 4, None),
@@ -93,7 +100,7 @@ def test_checks_and_figures_taken_to_milp_agree_with_the_exact_engine(small_auto
     ]:
         res = api.is_robust(G, notion, r, s, time_limit=30)
         ref = api.is_robust(G, notion, r, s, method="exact")
-        assert res.method == "milp", notion
+        assert res.method == _solver(notion), notion
         assert res.holds == ref.holds, (notion, r, s)
         if res.certificate is not None:
             assert api.verify_certificate(G, res.certificate, notion, r, s)
@@ -103,16 +110,16 @@ def test_checks_and_figures_taken_to_milp_agree_with_the_exact_engine(small_auto
         assert (fig.value, fig.proven) == (ref.value, ref.proven), name
 
 
-def test_a_report_taken_to_milp_has_the_exact_classic_passes_finish_it(small_auto):
-    """With no time for MILP (share 0) and classic passes estimated cheap, colored ones
+def test_a_report_taken_to_cpsat_has_the_exact_classic_passes_finish_it(small_auto):
+    """With no time for CP-SAT (share 0) and classic passes estimated cheap, colored ones
     dear, the report's classic figures come from the exact engine, equal to its own report,
-    while the colored ones stay proven bounds around the exact values ("milp+exact")."""
+    while the colored ones stay proven bounds around the exact values ("cpsat+exact")."""
     small_auto.setattr(api, "RESCUE_SHARE", 0.0)
     small_auto.setattr(exact, "PASS_SECONDS_AT_30", {"key": 0.0, "colored_key": 1e12, "sum": 0.0})
     G = _dense(14, 5, 5)
     rep = api.robustness_report(G, time_limit=30)
     ref = api.robustness_report(G, method="exact")
-    assert rep.method == "milp+exact"
+    assert rep.method == "cpsat+exact"
     (note,) = [x for x in rep.notes if "exact engine took over" in x]
     # the note names only what the exact engine proved (a colored figure whose bound a
     # classic one raised stays open, and unnamed)
@@ -131,7 +138,7 @@ def test_a_report_taken_to_milp_has_the_exact_classic_passes_finish_it(small_aut
 
 
 def test_no_hand_over_when_a_classic_pass_does_not_fit(small_auto):
-    """When even a classic pass is estimated longer than what MILP leaves, the report is
-    MILP's alone, within the limit's bookkeeping (method "milp")."""
+    """When even a classic pass is estimated longer than what CP-SAT leaves, the report is
+    CP-SAT's alone (method "cpsat")."""
     rep = api.robustness_report(_dense(14, 5, 6), time_limit=5)
-    assert rep.method == "milp"
+    assert rep.method == "cpsat"

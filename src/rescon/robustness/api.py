@@ -25,13 +25,14 @@ Methods
     >= 8 against >= 13 and >= 6), and
     ``"cpsat"`` on the others, where it is several times faster (G(40, 0.3): 1.5 s against
     6.6 s; random 10-regular n = 100: about 2.5 s).
-    With a time limit, dense graphs of 27-30 nodes go to ``"milp"`` instead when the exact
-    engine, which cannot be cut short, would need more than the limit by
+    With a time limit, dense graphs of 27-30 nodes go to an integer program instead when
+    the exact engine, which cannot be cut short, would need more than the limit by
     :func:`~rescon.robustness.exact.estimated_seconds` (G(30, 0.75), 6 colors: a 5 s
-    report ran 107 s there, and a 2 s mono-chromatic check 56 s; HiGHS decided the latter
-    in 1.5 s). A report then gives ``RESCUE_SHARE`` of the limit to MILP and the exact
-    engine's classic passes finish the classic figures left open (``"milp+exact"``),
-    when such a pass fits in the rest.
+    report ran 107 s there, and a 2 s mono-chromatic check 56 s): ``"milp"`` for the
+    classic questions, ``"cpsat"`` for the colored ones and reports (there it decides
+    mono-chromatic robustness in 0.1-0.4 s, HiGHS in 0.7-1.7 s). A report then gives
+    ``RESCUE_SHARE`` of the limit to CP-SAT and the exact engine's classic passes finish
+    the classic figures left open (``"cpsat+exact"``), when such a pass fits in the rest.
     On sparse graphs of 27-30 nodes CP-SAT runs first with ``RESCUE_SHARE`` of the time
     limit and the exact engine finishes what it left open (``method`` then reads
     ``"cpsat+exact"``). If the CP-SAT backend cannot be imported, ``"exact"`` as long as
@@ -172,8 +173,9 @@ def resolve_method(
     ``time_limit`` and ``work`` (what is asked: see
     :func:`rescon.robustness.exact.estimated_seconds`) matter on dense graphs of
     ``AUTO_EXACT_MAX_NODES + 1`` to ``EXACT_MAX_NODES`` nodes only: there ``"auto"`` takes
-    ``"milp"``, which keeps to the limit, when the exact engine, which cannot be cut
-    short, would need more (G(30, 0.75), 6 colors: a report with a 5 s limit ran 107 s).
+    an integer program, which keeps to the limit, when the exact engine, which cannot be
+    cut short, would need more (G(30, 0.75), 6 colors: a report with a 5 s limit ran
+    107 s): HiGHS for a classic ``work``, else CP-SAT.
     """
     if not isinstance(method, str) or (method != "auto" and method not in METHODS):
         raise GraphInputError(f"unknown method {method!r}; valid methods: {_valid_methods()}")
@@ -186,8 +188,15 @@ def resolve_method(
     if is_dense(net):
         if net.n > EXACT_MAX_NODES:
             return "milp"
-        slow = time_limit is not None and estimated_seconds(net, work) > time_limit
-        return "milp" if slow and backend_available("milp") else "exact"
+        if time_limit is None or estimated_seconds(net, work) <= time_limit:
+            return "exact"
+        # HiGHS proves the classic figures of dense graphs best, CP-SAT the colored ones
+        # (G(30, 0.75), 5-6 colors: mono-chromatic checks 0.1-0.4 s against 0.7-1.7 s, and
+        # its 10 s reports decide mono where HiGHS's do not)
+        for solver in ("milp", "cpsat") if work.startswith("classic") else ("cpsat", "milp"):
+            if backend_available(solver):
+                return solver
+        return "exact"
     if backend_available("cpsat"):
         return "cpsat"
     if net.n <= EXACT_MAX_NODES:
@@ -217,18 +226,19 @@ def _rescue(
 def _dense_rescue(
     method: str, net: Network, time_limit: float | None
 ) -> tuple[float, float | None] | None:
-    """``(MILP seconds, deadline of the call)`` when ``"auto"`` sent a report on a dense
-    graph within the exact engine's reach to MILP for want of time: the exact engine's
+    """``(solver seconds, deadline of the call)`` when ``"auto"`` sent a report on a dense
+    graph within the exact engine's reach to CP-SAT for want of time: the exact engine's
     classic passes (a few seconds each at n = 30, a colored one about 50 s) then finish
-    the classic figures MILP left open (G(30, 0.75), 5 s: classic max r proven 12 where
-    MILP alone left [9, 12]). Only when such a pass fits in the share MILP leaves."""
+    the classic figures it left open (G(30, 0.75), 10 s: classic max r proven 12, where
+    the integer programs alone left it open). Only when such a pass fits in the share the
+    solver leaves."""
     from rescon.robustness.exact import EXACT_MAX_NODES, estimated_seconds
 
     if method != "auto" or time_limit is None or not is_dense(net):
         return None
     if not AUTO_EXACT_MAX_NODES < net.n <= EXACT_MAX_NODES:
         return None
-    if resolve_method(method, net, time_limit=time_limit) != "milp":
+    if resolve_method(method, net, time_limit=time_limit) == "exact":
         return None
     if estimated_seconds(net, "classic_r") > (1 - RESCUE_SHARE) * time_limit:
         return None
