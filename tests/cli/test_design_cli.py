@@ -603,3 +603,20 @@ def test_augment_says_where_it_wrote_and_whether_it_is_verified(tmp_path, capsys
     assert main(["augment", str(src), "--target", "r=2", "--out", str(out)]) == 1
     text = capsys.readouterr().out
     assert f"  written to {out} (not verified to meet the target)\n" in text and out.exists()
+
+
+def test_an_unproven_colored_f_total_prints_as_a_lower_bound(wheel, capsys, monkeypatch):
+    """A colored F_total the time limit ended is a proven lower bound, printed as such, not
+    as the value (a 30-node design printed "colored F_total: 28" for an unbounded one)."""
+    import rescon.design as design
+
+    real = design.design_coloring
+
+    def cut_short(*a, **k):
+        res = real(*a, **k)
+        figs = {**res.figures, "colored.F_total": 2, "colored.F_total_proven": False}
+        return dataclasses.replace(res, figures=figs)
+
+    monkeypatch.setattr(design, "design_coloring", cut_short)
+    assert main(["design", str(wheel), "--colors", "3", "--target", "F_total=1"]) == 0
+    assert "colored F_total: at least 2 (not proven)" in capsys.readouterr().out

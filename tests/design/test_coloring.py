@@ -519,42 +519,52 @@ def test_fig3c_reaches_colored_r5_with_three_colors():
     assert brute_holds(res.network, Notion.COLORED_R, 5)
 
 
-def test_a_check_the_exact_engine_cannot_finish_in_time_goes_to_an_integer_program(
-    monkeypatch,
-):
-    """Within the exact engine's size but not its time, the design checks take HiGHS on
-    dense graphs (where CP-SAT proves little) and CP-SAT on sparse ones, and answer as the
-    exact engine does; past its size "auto". The exact passes are estimated slow here so
-    that a 12-node graph takes that path."""
-    import rescon.robustness.api as api
+@pytest.mark.parametrize("k", [1, 5])
+def test_the_figures_keep_what_the_search_proved_and_a_stop_it_did_not_need(monkeypatch, k):
+    """max:F_total: a search stopped by its time limit whose coloring the result's figures
+    (with their share of the time) prove unbounded is optimal, unbounded being the maximum,
+    not "stopped at F" (k = 5: K5 with five fixed distinct colors); where they prove a
+    value at or above the stop, the note says so (k = 1: K5, F_total 2). The search's
+    F_total computations are made to give up at F = 0 and CEGAR to stop undecided."""
+    import rescon.design.coloring as C
     from rescon.design import _engine
-    from rescon.robustness import exact
 
-    monkeypatch.setattr(
-        exact, "PASS_SECONDS_AT_30", dict.fromkeys(("key", "colored_key", "sum"), 1e12)
-    )
-    used = []
-    real = api.is_robust
+    G = nx.complete_graph(5)
+    real = _engine.f_total
+    searching = [True]
 
-    def spy(*a, method="auto", **k):
-        used.append(method)
-        return real(*a, method=method, **k)
+    def f_total(net, *, colored, start=-1, deadline=None):
+        if searching[0]:
+            return 0, False
+        return real(net, colored=colored, start=start, deadline=deadline)
 
-    monkeypatch.setattr(api, "is_robust", spy)
-    dense = nx.gnp_random_graph(12, 0.8, seed=7)
-    nx.set_node_attributes(dense, {v: v % 5 for v in dense}, "color")
-    sparse = nx.circulant_graph(12, [1, 2])
-    nx.set_node_attributes(sparse, {v: v % 3 for v in sparse}, "color")
-    for G, want in ((dense, "milp"), (sparse, "cpsat")):
-        net = as_network(G)
-        for notion, r, s in [
-            (Notion.CLASSIC_RS, 3, 2),
-            (Notion.COLORED_R, 4, 1),
-            (Notion.MONO, 1, 1),
-        ]:
-            used.clear()
-            holds, pair, proven = _engine.check(net, notion, r, s, time_limit=30)
-            assert used == [want], (want, notion)
-            assert proven and holds == exact.exact_check(net, notion, r, s)[0], (want, notion)
-            assert (pair is None) == holds
-    assert _engine._solver_for(as_network(nx.cycle_graph(exact.EXACT_MAX_NODES + 1))) == "auto"
+    def undecided(*a, **kw):
+        searching[0] = False
+        return "unknown", None, False, None, 1, None
+
+    monkeypatch.setattr(_engine, "f_total", f_total)
+    monkeypatch.setattr(C, "_cegar", undecided)
+    fixed = {v: v for v in G} if k == 5 else None
+    res = design_coloring(G, k, "max:F_total", fixed=fixed, method="exact", time_limit=60, seed=0)
+    if k == 5:
+        assert res.figures["colored.F_total"] is None and res.figures["colored.F_total_proven"]
+        assert res.proven_optimal and res.bound is None
+        assert not any("stopped at" in x for x in res.notes)
+    else:
+        assert res.figures["colored.F_total"] == 2 and res.figures["colored.F_total_proven"]
+        assert not res.proven_optimal
+        assert any("stopped at F=1" in x and "reaches colored F_total 2" in x for x in res.notes)
+
+
+def test_the_figures_reuse_a_proven_f_total_of_the_search(monkeypatch):
+    """A colored F_total the search proved is kept, not computed again with less time."""
+    import rescon.design.coloring as C
+    from rescon.design import _engine
+
+    def no_call(*a, **k):
+        raise AssertionError("F_total computed again")
+
+    monkeypatch.setattr(_engine, "f_total", no_call)
+    prob = C._problem(nx.complete_graph(6), 6, None, None, None)
+    kept = C._figures(prob, np.arange(6), None, True, None, (None, True))
+    assert kept["colored.F_total"] is None and kept["colored.F_total_proven"]

@@ -44,7 +44,8 @@ note: here --colors is the NUMBER of colors k; the input graph's own colors are 
 
 JSON: "coloring" is a list of [node, color] pairs (labels as in the file); "figures" holds
 "colored.F_total" (null = unbounded when "colored.F_total_proven" is true, else not
-computed: past the exact engine's size), "target_met", "colors_used", "largest_class" (and
+computed: past the exact engine's size; a number with "colored.F_total_proven" false is a
+proven lower bound, the time limit having ended the figure), "target_met", "colors_used", "largest_class" (and
 "cost"; for r=R and F_local=F targets "colored.r" and "colored.F_local", null = unbounded
 when "colored.r_proven" is true, else not proven within the time limit); "bound" is the proven upper bound on F_total for max:F_total (with --cost and any other target: the proven lower bound on the cost); "seed" is the seed
 used (drawn when --seed is absent).
@@ -134,8 +135,9 @@ def register(subparsers) -> None:
         "--time-limit",
         type=float,
         metavar="SEC",
-        help="seconds for the search (default: no limit for the exact search, 60 s for the "
-        "local search; inf: no limit)",
+        help="seconds for the whole run, the last fifth (at most 5 s) kept for the result's "
+        "figures (default: no limit for the exact search, 60 s for the local search; inf: "
+        "no limit)",
     )
     p.add_argument(
         "--seed",
@@ -211,10 +213,13 @@ def run(args) -> int:
             print(f"undecided: {res.reason}")
         else:
             F = res.figures.get("colored.F_total")
+            proven_F = res.figures.get("colored.F_total_proven", False)
             if F is None:
                 # null means unbounded only when proven; otherwise it was not computed
-                proven_F = res.figures.get("colored.F_total_proven", False)
                 F = "unbounded" if proven_F else "not computed"
+            elif not proven_F:
+                # the time limit ended the figure: a proven lower bound, not the value
+                F = f"at least {F} (not proven)"
             head = "coloring found" if res.feasible else f"undecided: {res.reason}; candidate"
             print(
                 f"{head} ({res.method}, {res.iterations} engine calls, "

@@ -1,9 +1,9 @@
 """The robustness checks the design code needs, on already-normalised networks.
 
 Thin layer over :mod:`rescon.robustness.exact` (``exact_check``) for graphs the exact engine
-takes in the time given (:func:`rescon.robustness.exact.estimated_seconds`), and over
-:func:`rescon.robustness.api.is_robust` otherwise (HiGHS on dense graphs and CP-SAT on the
-others within the exact engine's size, "auto" beyond it). Every design algorithm goes through
+takes in the time given (:func:`exact_seconds`), and over
+:func:`rescon.robustness.api.is_robust` otherwise (CP-SAT within the exact engine's size,
+"auto" beyond it). Every design algorithm goes through
 :func:`check` so the dispatch on size and time lives in one place.
 """
 
@@ -40,9 +40,7 @@ def check(
     proven : bool
         Whether ``holds`` is proven.
     """
-    if net.n <= exact_limit() and (
-        time_limit is None or _exact_seconds(net, notion.value) <= time_limit
-    ):
+    if net.n <= exact_limit() and (time_limit is None or exact_seconds(net.n) <= time_limit):
         from rescon.robustness.exact import exact_check
 
         holds, pair = exact_check(net, notion, r, s)
@@ -58,26 +56,32 @@ def check(
     return res.holds, None, bool(res.proven)
 
 
-def _exact_seconds(net: Network, work: str) -> float:
-    from rescon.robustness.exact import estimated_seconds
+#: seconds of one exact check at n = 30 as the design loops see it (colored notions,
+#: measured 20-45 s); it halves with each node fewer. Kept above the exact engine's own
+#: per-question estimate on purpose: the loops make many checks, and where both fit an
+#: integer program is usually quicker past 26 nodes (a design at n = 30 with a 20 s limit
+#: proved colored F_total unbounded with CP-SAT checks, but stopped at F = 5 with exact
+#: (r, s) checks estimated at 12 s)
+EXACT_SECONDS_AT_30 = 45.0
 
-    return estimated_seconds(net, work)
+
+def exact_seconds(n: int) -> float:
+    """A generous estimate of one exact check's seconds on ``n`` nodes."""
+    return EXACT_SECONDS_AT_30 * 2.0 ** (n - 30)
 
 
 def _solver_for(net: Network) -> str:
     """The method for a question the exact engine cannot finish in the time left: "auto"
-    past its size; within it an integer program, which keeps to the limit (an exact check
-    cannot be cut short: at n = 30 a design with a 15 s limit ran 142 s), HiGHS on dense
-    graphs, where CP-SAT proves little (see :mod:`rescon.robustness.api`), else CP-SAT;
-    "auto" (the exact engine) when neither solver is installed."""
-    from rescon.robustness.api import backend_available, is_dense
+    past its size; within it CP-SAT, which keeps to the limit (an exact check cannot be
+    cut short: at n = 30 a design with a 15 s limit ran 142 s), also on dense graphs,
+    where HiGHS is the better prover of classic max r but not of the loops' colored
+    checks (G(30, 0.75), 5 colors: mono-chromatic checks 1.1 and 0.1 s against 3.5 and
+    2 s); "auto" (the exact engine) when CP-SAT is not installed."""
+    from rescon.robustness.api import backend_available
 
-    if net.n > exact_limit():
+    if net.n > exact_limit() or not backend_available("cpsat"):
         return "auto"
-    for method in ("milp", "cpsat") if is_dense(net) else ("cpsat",):
-        if backend_available(method):
-            return method
-    return "auto"
+    return "cpsat"
 
 
 def colored_r(net: Network, *, deadline: float | None = None) -> tuple[int | None, bool]:
@@ -88,7 +92,7 @@ def colored_r(net: Network, *, deadline: float | None = None) -> tuple[int | Non
     ``(None, False)``, never a bound passed off as the value.
     """
     left = remaining(deadline)
-    if net.n <= exact_limit() and (left is None or _exact_seconds(net, "colored_r") <= left):
+    if net.n <= exact_limit() and (left is None or exact_seconds(net.n) <= left):
         from rescon.robustness import exact
 
         return exact.r_figure(net, colored=True).value, True

@@ -69,7 +69,8 @@ class ColoringResult:
     figures : mapping (read-only)
         What the coloring reaches: ``"colored.F_total"`` (int, ``None`` = unbounded when
         ``"colored.F_total_proven"`` is true, not computed past the exact engine's size when
-        it is false; -1 = not even F = 0), ``"target_met"``, ``"largest_class"``, ``"colors_used"``,
+        it is false; an int with ``"colored.F_total_proven"`` false is a proven lower bound,
+        the time limit having ended the figure; -1 = not even F = 0), ``"target_met"``, ``"largest_class"``, ``"colors_used"``,
         ``"cost"`` when costs were given; for an ``r=R`` (or ``F_local=F``) target up to the
         exact engine's size also ``"colored.r"`` and ``"colored.F_local"`` (``None`` =
         unbounded, i.e. mono-chromatic robust, when ``"colored.r_proven"`` is true; not
@@ -740,21 +741,38 @@ def _cheap_infeasible(
     return None
 
 
-#: seconds the figures of a time-limited result may take past the deadline
+#: share of a time limit, at most FIGURE_GRACE seconds, kept for the result's figures
+#: after the search (exact figures at n = 30 took a minute or more past a 15 s limit)
+FIGURE_SHARE = 0.2
 FIGURE_GRACE = 5.0
+
+#: seconds the figures get at least, even when the search ran late
+FIGURE_MIN_SECONDS = 0.5
 
 
 def _figures(
-    prob: _Problem, cols: np.ndarray, target: Target | None, deadline: float | None = None
+    prob: _Problem,
+    cols: np.ndarray,
+    target: Target | None,
+    feasible: bool | None,
+    deadline: float | None = None,
+    known_F: tuple[int | None, bool] | None = None,
 ) -> dict:
+    """The figures of a result. ``known_F``: the search's colored F_total of ``cols``,
+    ``(value, proven)`` as :func:`_engine.f_total` gives it, kept when proven and else the
+    start of a new try (the figures get less time than the search had)."""
     net = prob.coloring_network(cols)
     fig: dict[str, Any] = {}
-    # the figures of the result get FIGURE_GRACE seconds past the search's deadline:
-    # checks the exact engine cannot finish in that time go to CP-SAT, which keeps to it
-    # (exact figures at n = 30 took a minute or more past a 15 s limit)
-    late = None if deadline is None else max(deadline, time.perf_counter() + FIGURE_GRACE)
-    if net.n <= _engine.exact_limit():
-        F, proven = _engine.f_total(net, colored=True, deadline=late)
+    # ``deadline`` is the call's: the search left the figures their share of the limit;
+    # checks the exact engine cannot finish in that time go to an integer program
+    late = None if deadline is None else max(deadline, time.perf_counter() + FIGURE_MIN_SECONDS)
+    if known_F is None and feasible and target is not None and target.kind == "F_total":
+        known_F = (target.F, False)  # a verified coloring meets (F+1, F+1) with coloring
+    if known_F is not None and known_F[1]:
+        fig.update({"colored.F_total": known_F[0], "colored.F_total_proven": True})
+    elif net.n <= _engine.exact_limit():
+        start = -1 if known_F is None or known_F[0] is None else known_F[0]
+        F, proven = _engine.f_total(net, colored=True, start=start, deadline=late)
         fig.update({"colored.F_total": F, "colored.F_total_proven": proven})
     else:
         # past the exact engine F_total is not computed here (it would need many
@@ -794,6 +812,7 @@ def _result(
     cert=None,
     notes=(),
     deadline=None,
+    known_F=None,
 ) -> ColoringResult:
     lab = None if cols is None else prob.labelled(cols)
     if cols is not None and not prob.cost_exact and method == "exact":
@@ -806,7 +825,7 @@ def _result(
     return ColoringResult(
         lab,
         None if lab is None else prob.net.with_coloring(lab),
-        {} if cols is None else _figures(prob, cols, target, deadline),
+        {} if cols is None else _figures(prob, cols, target, feasible, deadline, known_F),
         feasible,
         proven,
         bound,
@@ -860,8 +879,10 @@ def design_coloring(
         ``"auto"``: exact CEGAR CP-SAT up to :data:`EXACT_DESIGN_MAX_NODES` nodes, local
         search beyond.
     time_limit : float, optional
-        Seconds for the whole call; an unfinished exact run returns its best with
-        ``proven_optimal=False``. The heuristic defaults to 60 s.
+        Seconds for the whole call (the search stops early enough to leave the result's
+        figures ``FIGURE_SHARE`` of it, at most ``FIGURE_GRACE`` seconds); an unfinished
+        exact run returns its best with ``proven_optimal=False``. The heuristic defaults to
+        60 s.
     seed : int, optional
         Seeds random initial colorings and the local search.
 
@@ -907,12 +928,14 @@ def design_coloring(
             f"method 'exact' needs n <= {_engine.exact_limit()} (the exact engine), the graph "
             f"has {prob.net.n} nodes; use method='heuristic' (CLI: --method heuristic)"
         )
-    deadline = None if time_limit is None else t0 + float(time_limit)
-    if method == "heuristic" and deadline is None:
-        deadline = t0 + 60.0
+    end = None if time_limit is None else t0 + float(time_limit)
+    if method == "heuristic" and end is None:
+        end = t0 + 60.0
+    # the search stops early enough to leave the result's figures their share of the limit
+    deadline = None if end is None else end - min(FIGURE_GRACE, FIGURE_SHARE * (end - t0))
     rng = as_rng(seed)
     if tgt.maximize:
-        return _maximize(prob, tgt, method, deadline, rng, t0)
+        return _maximize(prob, tgt, method, deadline, rng, t0, end)
     notion, r, s = tgt.params
     cheap = _cheap_infeasible(prob, notion, r)
     if cheap is not None:
@@ -952,7 +975,7 @@ def design_coloring(
                 "time limit reached before a coloring was found or ruled out",
             )
         proven = prob.cost is None or optimal
-        return _result(prob, cols, tgt, True, proven, bound, "exact", t0, its, deadline=deadline)
+        return _result(prob, cols, tgt, True, proven, bound, "exact", t0, its, deadline=end)
     cols, proven, its = _heuristic(prob, notion, r, s, deadline, rng)
     if cols is None:
         return _result(
@@ -981,11 +1004,11 @@ def design_coloring(
         if proven
         else "a candidate coloring was found, but checking it did not finish "
         "within the time limit (not verified)",
-        deadline=deadline,
+        deadline=end,
     )
 
 
-def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> ColoringResult:
+def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0, end) -> ColoringResult:
     n = prob.net.n
     # incumbent from cheap colorings: random ones and, when it fits in k colors, DSATUR
     starts = [_random_coloring(prob, rng) for _ in range(3)]
@@ -998,11 +1021,12 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
         if max(ds.values()) + 1 <= prob.k:
             starts.append(np.array([ds[lab] for lab in prob.net.labels], dtype=np.int64))
     best_F: int | None = -1
+    best_proven = False
     best = starts[0]
     for c in starts:
-        F, _ = _engine.f_total(prob.coloring_network(c), colored=True, deadline=deadline)
+        F, F_proven = _engine.f_total(prob.coloring_network(c), colored=True, deadline=deadline)
         if F is None or (best_F is not None and best_F < F):
-            best_F, best = F, c
+            best_F, best, best_proven = F, c, F_proven
         if best_F is None:
             break
     its = len(starts)
@@ -1010,6 +1034,7 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
     level_of_best, level_optimal = None, False
     proven, bound = False, None
     notes: list[str] = []
+    stopped_at: int | None = None
     while True:
         if best_F is None:  # unbounded: nothing above it
             proven, bound = True, None
@@ -1039,10 +1064,10 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
             proven, bound = True, best_F
             break
         if status == "unknown":
-            notes.append(f"stopped at F={F}: time limit or heuristic gave up")
+            stopped_at = F
             break
         best = cols
-        best_F, _ = _engine.f_total(
+        best_F, best_proven = _engine.f_total(
             prob.coloring_network(cols), colored=True, start=F, deadline=deadline
         )
         level_of_best = F
@@ -1072,13 +1097,39 @@ def _maximize(prob: _Problem, tgt: Target, method: str, deadline, rng, t0) -> Co
         if cols is not None:
             best = cols
             proven = proven and optimal
+            # the cheaper coloring meets the level: best_F is a lower bound of its F_total
+            # (unbounded stays so: the level is (n+1, n+1))
+            best_proven = best_proven and best_F is None
         else:
             proven = False
     if prob.cost is not None and method != "exact":
         proven = False  # the local search never minimises the cost
-    return _result(
-        prob, best, tgt, True, proven, bound, method, t0, its, notes=notes, deadline=deadline
+    res = _result(
+        prob,
+        best,
+        tgt,
+        True,
+        proven,
+        bound,
+        method,
+        t0,
+        its,
+        notes=notes,
+        deadline=end,
+        known_F=(best_F, best_proven),
     )
+    if stopped_at is None:
+        return res
+    # the result's figures, with their share of the time, can know more than the search did
+    figF, figF_proven = res.figures["colored.F_total"], res.figures["colored.F_total_proven"]
+    if figF is None and figF_proven and prob.cost is None:
+        # unbounded is the maximum: nothing is left to search
+        return replace(res, proven_optimal=True, bound=None)
+    note = f"stopped at F={stopped_at}: time limit or heuristic gave up"
+    if figF is not None and figF >= stopped_at:
+        exact = "" if figF_proven else "at least "
+        note += f" (the coloring kept reaches colored F_total {exact}{figF})"
+    return replace(res, notes=(*res.notes, note))
 
 
 def min_colors(
