@@ -320,8 +320,10 @@ def _grow(
     labels = fresh_labels(g.nodes)
     used: dict[str, int] = {}
     steps: list[dict[str, Any]] = []
+    # kept up to date node by node: rebuilding it each step made growth quadratic
+    # (16,000 nodes: 39 s)
+    classes = _by_color(g)
     while g.number_of_nodes() < n_nodes:
-        classes = _by_color(g)
         ok = [x for x in cands if _applicable(x, classes, r, s, kind)]
         if not ok:
             what = "start" if start is not None and not steps else "current"
@@ -335,6 +337,7 @@ def _grow(
         new = next(labels)
         color = pal[int(rng.integers(len(pal)))] if kind != "classic" else pal[0]
         g.add_node(new, color=color)
+        classes.setdefault(color, []).append(new)
         for u in nbrs:
             g.add_edge(u, new)
             if g.is_directed():
@@ -453,16 +456,19 @@ def mono_robust_growth(
     for v in g.nodes:
         g.nodes[v]["color"] = v
     labels = fresh_labels(g.nodes)
+    classes = _by_color(g)  # kept up to date node by node (rebuilding it was quadratic)
     while g.number_of_nodes() < n_nodes:
-        classes = _by_color(g)
         three = _pick(rng, list(classes), 3)
         nbrs = [_pick(rng, classes[c], 1)[0] for c in three]
-        rest = [v for v in g.nodes if v not in nbrs]
-        extra = min(n_attach - 3, len(rest))
-        if extra > 0:
-            nbrs += _pick(rng, rest, extra)
+        if n_attach > 3:
+            rest = [v for v in g.nodes if v not in nbrs]
+            extra = min(n_attach - 3, len(rest))
+            if extra > 0:
+                nbrs += _pick(rng, rest, extra)
         new = next(labels)
-        g.add_node(new, color=int(rng.integers(n_colors)))
+        color = int(rng.integers(n_colors))
+        g.add_node(new, color=color)
+        classes.setdefault(color, []).append(new)
         g.add_edges_from((u, new) for u in nbrs)
     return Construction(
         network=as_network(g),
