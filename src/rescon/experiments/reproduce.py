@@ -812,7 +812,8 @@ def _thm1a_sufficiency(ctx: _Ctx) -> list[Claim]:
         F = fig.value if not fig.unbounded else min(3, net.largest_class)
         # only graphs where the coloring matters: beyond the classic F_total, W-MSR's,
         # which LeBlanc's theorem covers (at F = 1 RCP-C is W-MSR: one value is dropped)
-        if F is None or F < 2 or f_total(net, method="exact").value >= F:
+        classic = f_total(net, method="exact").value  # None: unbounded (one node)
+        if F is None or F < 2 or classic is None or classic >= F:
             continue
         by_F[F] += 1
         sizes = net.color_class_sizes()
@@ -944,7 +945,8 @@ def _thm1b(ctx: _Ctx) -> list[Claim]:
         fig = f_local(net, colored=True, method="exact")
         F = fig.value if not fig.unbounded else 2
         # only graphs where the coloring matters (colored F_local above the classic one)
-        if F is None or F < 2 or f_local(net, method="exact").value >= F:
+        classic = f_local(net, method="exact").value  # None: unbounded (one node)
+        if F is None or F < 2 or classic is None or classic >= F:
             continue
         by_F[F] += 1
         graphs.append(ctx.graph(f"thm1b_{len(graphs):02d}", net))
