@@ -45,8 +45,8 @@ note: here --colors is the NUMBER of colors k; the input graph's own colors are 
 JSON: "coloring" is a list of [node, color] pairs (labels as in the file); "figures" holds
 "colored.F_total" (null = unbounded when "colored.F_total_proven" is true, else not
 computed: past the exact engine's size; a number with "colored.F_total_proven" false is a
-proven lower bound, the time limit having ended the figure), "target_met", "colors_used", "largest_class" (and
-"cost"; for r=R and F_local=F targets "colored.r" and "colored.F_local", null = unbounded
+proven lower bound, the time limit having ended the figure), "target_met", "colors_used",
+"largest_class" (and "cost"; for r=R and F_local=F targets "colored.r" and "colored.F_local", null = unbounded
 when "colored.r_proven" is true, else not proven within the time limit); "bound" is the proven upper bound on F_total for max:F_total (with --cost and any other target: the proven lower bound on the cost); "seed" is the seed
 used (drawn when --seed is absent).
 

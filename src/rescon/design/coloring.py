@@ -70,11 +70,12 @@ class ColoringResult:
         What the coloring reaches: ``"colored.F_total"`` (int, ``None`` = unbounded when
         ``"colored.F_total_proven"`` is true, not computed past the exact engine's size when
         it is false; an int with ``"colored.F_total_proven"`` false is a proven lower bound,
-        the time limit having ended the figure; -1 = not even F = 0), ``"target_met"``, ``"largest_class"``, ``"colors_used"``,
-        ``"cost"`` when costs were given; for an ``r=R`` (or ``F_local=F``) target up to the
-        exact engine's size also ``"colored.r"`` and ``"colored.F_local"`` (``None`` =
-        unbounded, i.e. mono-chromatic robust, when ``"colored.r_proven"`` is true; not
-        proven within the time limit when it is false).
+        the time limit having ended the figure; -1 = not even F = 0), ``"target_met"``,
+        ``"largest_class"``, ``"colors_used"``, ``"cost"`` when costs were given; for an
+        ``r=R`` (or ``F_local=F``) target up to the exact engine's size also
+        ``"colored.r"`` and ``"colored.F_local"`` (``None`` = unbounded, i.e. mono-chromatic
+        robust, when ``"colored.r_proven"`` is true; not proven within the time limit when
+        it is false).
     feasible : bool or None
         True: a coloring meeting the target was found and verified; False: proven that none
         exists (``reason`` says why, ``certificate`` may hold a pair violated under every

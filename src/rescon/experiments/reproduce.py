@@ -886,8 +886,8 @@ def _thm1a_necessity(ctx: _Ctx) -> list[Claim]:
             continue
         F = max(fig.value + 1, 0)
         wc = worst_case_attack(net, F, algorithm="rcpc")
-        # only attacks with malicious nodes: a pair with no valid node at all (F = 0, a
-        # disconnected graph) stops any algorithm without an attacker
+        # only attacks with malicious nodes: where the certificate pair has no valid node
+        # (a disconnected graph, say), nothing needs to attack and the case tests nothing
         if wc is None or not wc.adversaries:
             continue
         by_F[F] += 1

@@ -279,8 +279,10 @@ def intensify_classic_r(
     peel at threshold t = b - 1 into non-empty sets (a pair breaking r = b), restarting the
     searches from the spectral bisection, perturbed best partitions and random labels, for
     at most ``budget`` seconds (a restart is not interrupted: the annealer's 50,000 n moves,
-    at most 2 * 10^7, take about 0.75 s at n = 200; the last one is shortened to fit; a
-    tabu restart does at most 20,000 iterations and ``_TABU_WORK`` node and edge visits). Each
+    at most 2 * 10^7, take about 0.75 s at n = 200, and a tabu restart does at most 20,000
+    iterations and ``_TABU_WORK`` node and edge visits; each is shortened to fit in the
+    time left, by the speed measured or, before any, ``_ANNEAL_MOVES_PER_S`` and
+    ``_TABU_VISITS_PER_S``). Each
     success lowers b and continues, or with ``first`` ends the search (a caller with a
     prover tries the new bound first). Returns the new pairs.
     """
