@@ -23,6 +23,9 @@ pytest.importorskip("ortools")
 
 WORKS = ("classic_r", "classic_rs", "colored_r", "colored_rs", "mono")
 
+# the estimate is a pure function of the graph and the question (nothing is timed here)
+estimate = exact.estimated_seconds
+
 
 def _dense(n: int, colors: int, seed: int) -> nx.Graph:
     G = nx.gnp_random_graph(n, 0.8, seed=seed)
@@ -36,17 +39,15 @@ def test_the_estimate_orders_the_work_as_the_passes_do():
     colors, a report is the dearest, and every estimate halves with each node fewer."""
     net6 = as_network(_dense(28, 6, 1))
     net3 = as_network(_dense(28, 3, 1))
-    est = {w: exact.estimated_seconds(net6, w) for w in (*WORKS, "report")}
+    est = {w: estimate(net6, w) for w in (*WORKS, "report")}
     assert est["classic_r"] < est["colored_r"] == est["mono"] < est["report"]
     assert est["classic_rs"] < est["colored_rs"]
-    assert exact.estimated_seconds(net3, "colored_rs") < est["colored_rs"]
-    assert exact.estimated_seconds(net6, "classic_F_total") < exact.estimated_seconds(
-        net6, "colored_F_total"
-    )
+    assert estimate(net3, "colored_rs") < est["colored_rs"]
+    assert estimate(net6, "classic_F_total") < estimate(net6, "colored_F_total")
     smaller = as_network(_dense(27, 6, 1))
-    assert exact.estimated_seconds(smaller, "report") == pytest.approx(est["report"] / 2)
+    assert estimate(smaller, "report") == pytest.approx(est["report"] / 2)
     with pytest.raises(ValueError, match="unknown exact work"):
-        exact.estimated_seconds(net6, "colored_s")
+        estimate(net6, "colored_s")
 
 
 def _solver(work: str) -> str:
@@ -61,11 +62,11 @@ def test_auto_takes_an_integer_program_where_the_exact_engine_would_overrun_the_
     net = as_network(_dense(api.AUTO_EXACT_MAX_NODES + 1, 6, 2))
     assert api.is_dense(net)
     for work in (*WORKS, "report"):
-        est = exact.estimated_seconds(net, work)
+        est = estimate(net, work)
         assert api.resolve_method("auto", net, work=work) == "exact"
         assert api.resolve_method("auto", net, time_limit=est, work=work) == "exact"
         assert api.resolve_method("auto", net, time_limit=est / 2, work=work) == _solver(work)
-    mid = (exact.estimated_seconds(net, "classic_r") + exact.estimated_seconds(net, "mono")) / 2
+    mid = (estimate(net, "classic_r") + estimate(net, "mono")) / 2
     assert api.resolve_method("auto", net, time_limit=mid, work="classic_r") == "exact"
     assert api.resolve_method("auto", net, time_limit=mid, work="mono") == "cpsat"
     # the default work is the report, the dearest
