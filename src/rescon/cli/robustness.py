@@ -83,7 +83,8 @@ def register(subparsers) -> None:
         "--method",
         choices=METHODS,
         default="auto",
-        help="backend (default: auto = exact up to 26 nodes, 30 if dense; past that MILP if dense, else CP-SAT)",
+        help="backend (default: auto = exact up to 26 nodes, 30 if dense unless --time-limit "
+        "is shorter than the exact engine needs there; past that MILP if dense, else CP-SAT)",
     )
     p.add_argument(
         "--time-limit",
