@@ -783,6 +783,10 @@ def _counts_text(by_F: Mapping[int, int]) -> str:
     return ", ".join(f"F = {F}: {k}" for F, k in sorted(by_F.items()))
 
 
+def _by_F_json(by_F: Mapping[int, int]) -> dict[str, int]:
+    return {str(F): k for F, k in sorted(by_F.items())}
+
+
 def _random_colored(rng: np.random.Generator, n: int, p: float, k: int = 3) -> Network:
     g = nx.gnp_random_graph(n, p, seed=int(rng.integers(2**31)))
     cols = rng.integers(k, size=n)
@@ -860,7 +864,7 @@ def _thm1a_sufficiency(ctx: _Ctx) -> list[Claim]:
                 "agreed": good,
                 "blocked_sets": blocked,
                 "slowest_step": worst_step,
-                "graphs_by_F": {str(k): v for k, v in sorted(by_F.items())},
+                "graphs_by_F": _by_F_json(by_F),
             },
             seconds=time.perf_counter() - t0,
         )
@@ -923,7 +927,7 @@ def _thm1a_necessity(ctx: _Ctx) -> list[Claim]:
             measured,
             ok,
             graphs=tuple(graphs),
-            details={"cases": details, "graphs_by_F": {str(k): v for k, v in sorted(by_F.items())}},
+            details={"cases": details, "graphs_by_F": _by_F_json(by_F)},
             seconds=time.perf_counter() - t0,
         )
     ]
@@ -989,7 +993,7 @@ def _thm1b(ctx: _Ctx) -> list[Claim]:
             details={
                 "runs": runs,
                 "agreed": good,
-                "graphs_by_F": {str(k): v for k, v in sorted(by_F.items())},
+                "graphs_by_F": _by_F_json(by_F),
             },
             seconds=time.perf_counter() - t0,
         )

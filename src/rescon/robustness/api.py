@@ -208,40 +208,32 @@ def resolve_method(
 
 
 def _rescue(
-    method: str, net: Network, time_limit: float | None, colored: bool
+    method: str, net: Network, time_limit: float | None, colored: bool, *, report: bool = False
 ) -> tuple[float, float | None] | None:
-    """``(CP-SAT seconds, deadline of the call)`` when ``"auto"`` hands what CP-SAT leaves
-    open to the exact engine (see ``RESCUE_SHARE``), else ``None``."""
-    from rescon.robustness.exact import EXACT_MAX_NODES
+    """``(solver seconds, deadline of the call)`` when ``"auto"`` hands what an integer
+    program leaves open to the exact engine (see ``RESCUE_SHARE``), else ``None``.
+
+    Sparse graphs of 27-30 nodes: CP-SAT first, for every question. Dense ones go to an
+    integer program only when short of time (:func:`resolve_method`); there only a
+    ``report`` hands over, its classic figures, and only when a classic pass (a few
+    seconds at n = 30, a colored one about 50 s) fits in the share the solver leaves
+    (G(30, 0.75), 10 s: classic max r proven 12, where the integer programs alone left it
+    open)."""
+    from rescon.robustness.exact import EXACT_MAX_NODES, estimated_seconds
 
     if method != "auto" or not AUTO_EXACT_MAX_NODES < net.n <= EXACT_MAX_NODES:
         return None
-    if resolve_method(method, net) != "cpsat" or (colored and time_limit is not None):
+    if is_dense(net):
+        if not report or time_limit is None:
+            return None
+        if resolve_method(method, net, time_limit=time_limit) == "exact":
+            return None
+        if estimated_seconds(net, "classic_r") > (1 - RESCUE_SHARE) * time_limit:
+            return None
+    elif resolve_method(method, net) != "cpsat" or (colored and time_limit is not None):
         return None
     if time_limit is None:
         return RESCUE_SECONDS, None
-    return RESCUE_SHARE * time_limit, time.perf_counter() + time_limit
-
-
-def _dense_rescue(
-    method: str, net: Network, time_limit: float | None
-) -> tuple[float, float | None] | None:
-    """``(solver seconds, deadline of the call)`` when ``"auto"`` sent a report on a dense
-    graph within the exact engine's reach to CP-SAT for want of time: the exact engine's
-    classic passes (a few seconds each at n = 30, a colored one about 50 s) then finish
-    the classic figures it left open (G(30, 0.75), 10 s: classic max r proven 12, where
-    the integer programs alone left it open). Only when such a pass fits in the share the
-    solver leaves."""
-    from rescon.robustness.exact import EXACT_MAX_NODES, estimated_seconds
-
-    if method != "auto" or time_limit is None or not is_dense(net):
-        return None
-    if not AUTO_EXACT_MAX_NODES < net.n <= EXACT_MAX_NODES:
-        return None
-    if resolve_method(method, net, time_limit=time_limit) == "exact":
-        return None
-    if estimated_seconds(net, "classic_r") > (1 - RESCUE_SHARE) * time_limit:
-        return None
     return RESCUE_SHARE * time_limit, time.perf_counter() + time_limit
 
 
@@ -374,7 +366,7 @@ def robustness_report(
     net = network_of(G, color_attr=color_attr)
     time_limit = check_time_limit(time_limit)
     backend = get_backend(method, net, time_limit=time_limit)
-    plan = _rescue(method, net, time_limit, colored=False) or _dense_rescue(method, net, time_limit)
+    plan = _rescue(method, net, time_limit, colored=False, report=True)
     if plan is None:
         return backend.report(net, time_limit=time_limit, progress=progress)
     first, deadline = plan
